@@ -18,6 +18,7 @@
 //! robot.tool⁻¹` for the chain, and `HERE` (and the trace's x..roll) is the tool point with the
 //! current TOOL. Precision points are joint values and bypass both.
 
+use crate::cell::ScriptedInput;
 use crate::geometry::Pose;
 use crate::kinematics::{ConfigRequest, configuration, forward};
 use crate::robot::Robot;
@@ -186,6 +187,9 @@ pub struct Controller {
     trace: Box<dyn TraceSink>,
     events: Box<dyn EventSink>,
     output_error: Option<OutputError>,
+    /// Scripted input events, in time order, and how many have been applied.
+    input_script: Vec<ScriptedInput>,
+    inputs_applied: usize,
 }
 
 impl Controller {
@@ -212,6 +216,8 @@ impl Controller {
             trace: Box::new(NullSink),
             events: Box::new(NullSink),
             output_error: None,
+            input_script: Vec::new(),
+            inputs_applied: 0,
         }
     }
 
@@ -366,6 +372,28 @@ impl Controller {
         }
     }
 
+    /// Scripted input events (a cell's `[[events]]`): each switches its input signal at the
+    /// first control period whose time is at or after its `t`. Replaces any earlier script;
+    /// events already past are applied at the next period.
+    pub fn set_input_script(&mut self, mut script: Vec<ScriptedInput>) {
+        // A stable sort keeps the file's order for events at the same time.
+        script.sort_by(|a, b| a.t.total_cmp(&b.t));
+        self.input_script = script;
+        self.inputs_applied = 0;
+    }
+
+    fn apply_scripted_inputs(&mut self, line: u32) {
+        // Half a period of slack so that t = k·dt written in a file lands on period k.
+        let now = self.time() + 0.5 * self.dt();
+        while let Some(input) = self.input_script.get(self.inputs_applied).copied() {
+            if input.t >= now {
+                break;
+            }
+            self.inputs_applied += 1;
+            self.set_signal(input.signal, input.on, line);
+        }
+    }
+
     /// Number of motions started.
     pub fn motions(&self) -> u64 {
         self.motions
@@ -499,6 +527,10 @@ impl Controller {
     /// motion is in progress.
     pub fn tick(&mut self, line: u32) {
         self.ticks += 1;
+        if self.inputs_applied < self.input_script.len() {
+            let at = self.motion_line().unwrap_or(line);
+            self.apply_scripted_inputs(at);
+        }
         let mut finished = false;
         let monitor = self.settings.monitor_speed;
         let dt = self.dt();
@@ -622,6 +654,36 @@ mod tests {
         ));
         assert_eq!(c.motions(), 1);
         assert!(!c.is_moving());
+    }
+
+    #[test]
+    fn scripted_inputs_switch_at_their_period() {
+        let mut c = puma();
+        // dt = 4 ms; an event applies at the first period whose time + dt/2 is past its t:
+        // t = 0.004 at period 1 (0.006 > 0.004); t = 0.010 not at period 2 (0.010 is not past
+        // 0.010) but at period 3 (0.014).
+        c.set_input_script(vec![
+            ScriptedInput {
+                t: 0.010,
+                signal: 1001,
+                on: true,
+            },
+            ScriptedInput {
+                t: 0.004,
+                signal: 1002,
+                on: true,
+            },
+        ]);
+        c.tick(0);
+        assert!(
+            c.signals().is_on(1002),
+            "t = 0.004 applies at the first period"
+        );
+        assert!(!c.signals().is_on(1001));
+        c.tick(0);
+        assert!(!c.signals().is_on(1001), "not yet at t = 0.008");
+        c.tick(0);
+        assert!(c.signals().is_on(1001), "at t = 0.012");
     }
 
     #[test]

@@ -1,0 +1,131 @@
+//! The simulated cell (spec section 5, notes sections 3.6 and 5.5): the table, the boxes the
+//! gripper can pick, fixed obstacles, sensors wired to input signals and scripted input events.
+//!
+//! This module owns the *description* of a cell ([`Cell`], loaded from a cell file or built in)
+//! and, in its submodules, the world's state during a run. It knows nothing of the interpreter
+//! or the terminal; the controller (`sim`) owns a world and steps it once per control period.
+//!
+//! Units: mm, degrees (in files), kg, N, s. Poses are world poses of a box's centre.
+
+use crate::geometry::Pose;
+
+/// A cell: everything around the arm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// The cell's name (`tower` for the built-in default).
+    pub name: String,
+    /// One line saying what the cell is, for `rpl cells` and listings.
+    pub description: String,
+    /// The table, or `None` for a cell without one (nothing below the arm).
+    pub table: Option<Table>,
+    /// Objects the gripper can pick.
+    pub boxes: Vec<CellBox>,
+    /// Fixed objects: the arm may touch them (contact force) but never move them.
+    pub obstacles: Vec<Obstacle>,
+    /// Sensors, each read by a function and optionally wired to an input signal.
+    pub sensors: Vec<Sensor>,
+    /// Input signals switched at given simulated times.
+    pub events: Vec<ScriptedInput>,
+}
+
+impl Cell {
+    /// A cell with nothing in it: no table, no boxes, no sensors, no events.
+    pub fn empty() -> Self {
+        Cell {
+            name: "empty".into(),
+            description: "nothing around the arm".into(),
+            table: None,
+            boxes: Vec::new(),
+            obstacles: Vec::new(),
+            sensors: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+}
+
+/// The table: a horizontal surface, its top at `height` above the world origin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// z of the table top in the world, mm.
+    pub height: f64,
+    /// Centre of the top surface in the world's x, y, mm.
+    pub centre: [f64; 2],
+    /// Extent along the world x and y, mm.
+    pub size: [f64; 2],
+    /// Contact stiffness, N/mm (force per mm of penetration).
+    pub stiffness: f64,
+}
+
+/// A box the gripper can pick: a cuboid with its centre at `pose`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellBox {
+    /// Name, unique in the cell (case kept for listings, compared case-insensitively).
+    pub name: String,
+    /// Edge lengths along the box's own x, y, z, mm.
+    pub size: [f64; 3],
+    /// World pose of the box's centre.
+    pub pose: Pose,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Colour for plots, as written in the file (a CSS name or `#rrggbb`).
+    pub colour: String,
+}
+
+/// A fixed cuboid obstacle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Name, unique in the cell.
+    pub name: String,
+    /// Edge lengths, mm.
+    pub size: [f64; 3],
+    /// World pose of the centre.
+    pub pose: Pose,
+}
+
+/// What a sensor measures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SensorKind {
+    /// Force along the tool z, N (contact as a stiff spring on penetration). Read by `FORCE()`.
+    Force,
+    /// A part between the jaws (held). Read by `HELD()`.
+    PartPresent,
+    /// Distance along the tool z to the nearest surface, mm, within `range`. Read by
+    /// `PROXIMITY()`.
+    Proximity {
+        /// Largest distance measured, mm; beyond it the sensor reads `range`.
+        range: f64,
+    },
+}
+
+/// A sensor, with the non-idealities of notes section 5.5.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sensor {
+    /// Name, unique in the cell.
+    pub name: String,
+    /// What it measures.
+    pub kind: SensorKind,
+    /// The input signal (1001..1999) it switches on while its reading is at or above
+    /// `threshold` (a part-present sensor: while a part is held), if wired.
+    pub signal: Option<i64>,
+    /// Switching threshold for the signal (N or mm; a proximity sensor switches on at or
+    /// *below* it).
+    pub threshold: f64,
+    /// Quantisation step of the reading (0: exact).
+    pub resolution: f64,
+    /// Constant offset added to the reading.
+    pub offset: f64,
+    /// Standard deviation of Gaussian noise added to the reading (0, the default: none, so
+    /// traces stay deterministic; with noise the generator is seeded and still deterministic).
+    pub noise: f64,
+}
+
+/// An input signal switched by the cell at a simulated time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScriptedInput {
+    /// Simulated time, s.
+    pub t: f64,
+    /// Input signal number, 1001..1999.
+    pub signal: i64,
+    /// On or off.
+    pub on: bool,
+}
