@@ -18,7 +18,7 @@
 //! robot.tool⁻¹` for the chain, and `HERE` (and the trace's x..roll) is the tool point with the
 //! current TOOL. Precision points are joint values and bypass both.
 
-use crate::cell::ScriptedInput;
+use crate::cell::{Cell, ScriptedInput};
 use crate::geometry::Pose;
 use crate::kinematics::{ConfigRequest, configuration, forward};
 use crate::robot::Robot;
@@ -187,6 +187,8 @@ pub struct Controller {
     trace: Box<dyn TraceSink>,
     events: Box<dyn EventSink>,
     output_error: Option<OutputError>,
+    /// The cell around the arm (empty by default).
+    cell: Cell,
     /// Scripted input events, in time order, and how many have been applied.
     input_script: Vec<ScriptedInput>,
     inputs_applied: usize,
@@ -216,6 +218,7 @@ impl Controller {
             trace: Box::new(NullSink),
             events: Box::new(NullSink),
             output_error: None,
+            cell: Cell::empty(),
             input_script: Vec::new(),
             inputs_applied: 0,
         }
@@ -370,6 +373,18 @@ impl Controller {
         if self.signals.set(number, on) {
             self.record(line, EventKind::Signal { signal: number, on });
         }
+    }
+
+    /// The cell around the arm.
+    pub fn cell(&self) -> &Cell {
+        &self.cell
+    }
+
+    /// Puts the arm in `cell` (before a run starts): its scripted input events replace the
+    /// input script.
+    pub fn set_cell(&mut self, cell: Cell) {
+        self.set_input_script(cell.events.clone());
+        self.cell = cell;
     }
 
     /// Scripted input events (a cell's `[[events]]`): each switches its input signal at the
