@@ -9,6 +9,20 @@
 
 use crate::geometry::Pose;
 
+mod builtin;
+mod colour;
+mod error;
+mod file;
+mod layout;
+mod rules;
+mod walk;
+
+pub use builtin::{DEFAULT_CELL, builtin_cell, builtin_cell_names, builtin_cell_source, load_cell};
+pub use colour::{COLOUR_NAMES, DEFAULT_COLOUR, colour_rgb};
+pub use error::{CellFileError, CellSource};
+pub use file::{DEFAULT_BOX_MASS, DEFAULT_TABLE_STIFFNESS, SENSOR_KINDS, parse_cell};
+pub use layout::{CONTACT_TOLERANCE, Upright};
+
 /// A cell: everything around the arm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cell {

@@ -1,0 +1,100 @@
+//! The built-in cells, each a cell file under `cells/` embedded in the binary, and
+//! [`load_cell`], which resolves a `--cell` argument (a built-in name or a file path).
+
+use std::path::Path;
+
+use super::Cell;
+use super::error::CellFileError;
+use super::file::parse_cell;
+
+/// The cell a run uses when none is given: the notes' block-tower task (spec section 5).
+pub const DEFAULT_CELL: &str = "tower";
+
+/// Built-in cell names and their embedded files, in listing order.
+const BUILTINS: &[(&str, &str)] = &[
+    ("tower", include_str!("../../cells/tower.toml")),
+    ("empty", include_str!("../../cells/empty.toml")),
+];
+
+const NAMES: &[&str] = &["tower", "empty"];
+
+/// Names of the built-in cells, in listing order.
+pub fn builtin_cell_names() -> &'static [&'static str] {
+    NAMES
+}
+
+/// The embedded cell file of a built-in cell (name case-insensitive).
+pub fn builtin_cell_source(name: &str) -> Option<&'static str> {
+    BUILTINS
+        .iter()
+        .find(|(builtin, _)| builtin.eq_ignore_ascii_case(name))
+        .map(|(_, text)| *text)
+}
+
+/// A built-in cell by name (case-insensitive).
+pub fn builtin_cell(name: &str) -> Option<Cell> {
+    let text = builtin_cell_source(name)?;
+    // The built-in files are checked by the test suite; a parse failure here is a build defect,
+    // reported as "not a built-in" rather than a panic.
+    parse_cell(text, &builtin_file_name(name)).ok()
+}
+
+fn builtin_file_name(name: &str) -> String {
+    format!("cells/{}.toml", name.to_ascii_lowercase())
+}
+
+fn builtins_help() -> String {
+    format!(
+        "give a built-in cell ({}) or the path of a cell file (see the README's \"Cell files\")",
+        NAMES.join(", ")
+    )
+}
+
+/// Resolves a `--cell` argument: a built-in cell's name, else the path of a cell file.
+pub fn load_cell(name_or_path: &str) -> Result<Cell, CellFileError> {
+    if let Some(text) = builtin_cell_source(name_or_path) {
+        return parse_cell(text, &builtin_file_name(name_or_path));
+    }
+    let path = Path::new(name_or_path);
+    let looks_like_path = name_or_path.contains(['/', '\\', '.']);
+    if !path.exists() && !looks_like_path {
+        return Err(CellFileError::UnknownCell {
+            name: name_or_path.to_owned(),
+            help: builtins_help(),
+        });
+    }
+    let text = std::fs::read_to_string(path).map_err(|err| CellFileError::Unreadable {
+        path: name_or_path.to_owned(),
+        reason: err.to_string(),
+        help: builtins_help(),
+    })?;
+    parse_cell(&text, name_or_path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_match_embedded_files() {
+        let embedded: Vec<&str> = BUILTINS.iter().map(|(name, _)| *name).collect();
+        assert_eq!(embedded, NAMES);
+    }
+
+    #[test]
+    fn every_builtin_parses_under_its_own_name() {
+        for name in builtin_cell_names() {
+            let text = builtin_cell_source(name).unwrap();
+            match parse_cell(text, &builtin_file_name(name)) {
+                Ok(cell) => assert_eq!(cell.name, *name),
+                Err(err) => panic!("{}", crate::diagnostic::render_plain(&err)),
+            }
+        }
+    }
+
+    #[test]
+    fn names_are_case_insensitive() {
+        assert_eq!(builtin_cell("TOWER").unwrap().name, "tower");
+        assert!(builtin_cell("nonesuch").is_none());
+    }
+}
