@@ -176,12 +176,13 @@ pub enum CellFileError {
     },
 
     /// A box or obstacle whose rotation does not put one of its edges vertical.
-    #[error("{file}: {object} does not stand upright: `rpy` {rpy:?} tilts every edge")]
+    #[error("{file}: {object} does not stand upright: `rpy` {rpy} tilts every edge")]
     #[diagnostic(code(rpl::cell::not_upright))]
     NotUpright {
         file: Arc<str>,
         object: String,
-        rpy: [f64; 3],
+        /// The angles as written, `[rx, ry, rz]`.
+        rpy: String,
         #[source_code]
         src: CellSource,
         #[label("no edge vertical")]

@@ -245,15 +245,15 @@ impl Ctx<'_> {
                 .ok_or_else(|| self.missing(key, "[table]", at.clone()))
         };
         let height_value = required("height")?;
-        let height = self.number("height", "the table's `height`", height_value)?;
+        let height = self.number("height", "`height` of [table]", height_value)?;
         spans.table_height = Some(height_value.span());
-        let size = self.positive_numbers::<2>("size", "the table's `size`", required("size")?)?;
+        let size = self.positive_numbers::<2>("size", "`size` of [table]", required("size")?)?;
         let centre = match entry(table, "centre") {
-            Some((_, v)) => self.numbers::<2>("centre", "the table's `centre`", v)?,
+            Some((_, v)) => self.numbers::<2>("centre", "`centre` of [table]", v)?,
             None => [0.0, 0.0],
         };
         let stiffness = match entry(table, "stiffness") {
-            Some((_, v)) => self.positive("stiffness", "the table's `stiffness`", v)?,
+            Some((_, v)) => self.positive("stiffness", "`stiffness` of [table]", v)?,
             None => DEFAULT_TABLE_STIFFNESS,
         };
         Ok(Table {
@@ -276,7 +276,7 @@ impl Ctx<'_> {
         let (name_span, name) = match entry(table, "name") {
             Some((_, v)) => (
                 v.span(),
-                self.name("name", &format!("the name of {numbered}"), v)?,
+                self.name("name", &format!("`name` of {numbered}"), v)?,
             ),
             None => return Err(self.missing("name", &numbered, at)),
         };
@@ -301,7 +301,7 @@ impl Ctx<'_> {
             return Err(CellFileError::NotUpright {
                 file: self.file.clone(),
                 object: where_,
-                rpy: angles,
+                rpy: format!("[{}, {}, {}]", angles[0], angles[1], angles[2]),
                 src: self.src(),
                 span: span(rpy_span.unwrap_or(xyz_span)),
                 help: "boxes and obstacles stand on a face: rx and ry multiples of 90 deg (any rz)"
@@ -393,7 +393,7 @@ impl Ctx<'_> {
         let (name_span, name) = match entry(table, "name") {
             Some((_, v)) => (
                 v.span(),
-                self.name("name", &format!("the name of {numbered}"), v)?,
+                self.name("name", &format!("`name` of {numbered}"), v)?,
             ),
             None => return Err(self.missing("name", &numbered, at)),
         };

@@ -91,7 +91,11 @@ fn unique_names(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFil
 }
 
 fn signals(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFileError> {
-    let conflict = |signal: i64, reason: String, first: &Range<usize>, second: &Range<usize>| {
+    let conflict = |signal: i64,
+                    reason: String,
+                    first: &Range<usize>,
+                    second: &Range<usize>,
+                    help: &'static str| {
         CellFileError::SignalConflict {
             file: ctx.file.clone(),
             signal,
@@ -99,7 +103,7 @@ fn signals(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFileErro
             src: ctx.src(),
             first: span(first.clone()),
             second: span(second.clone()),
-            help: "give each sensor its own input signal, and script only signals no sensor drives",
+            help,
         }
     };
     // Signal → (sensor name, span of its `signal`).
@@ -110,13 +114,15 @@ fn signals(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFileErro
         };
         if let Some((other, first)) = driven.insert(signal, (&sensor.name, at)) {
             let reason = format!("sensors `{other}` and `{}` both switch it", sensor.name);
-            return Err(conflict(signal, reason, first, at));
+            let help = "give each sensor its own input signal";
+            return Err(conflict(signal, reason, first, at, help));
         }
     }
     for (i, (event, at)) in cell.events.iter().zip(&spans.events).enumerate() {
         if let Some((sensor, first)) = driven.get(&event.signal) {
             let reason = format!("sensor `{sensor}` switches it, and so does a scripted event");
-            return Err(conflict(event.signal, reason, first, &at.signal));
+            let help = "a scripted event switches a signal no sensor drives: use another input";
+            return Err(conflict(event.signal, reason, first, &at.signal, help));
         }
         let earlier = cell.events[..i]
             .iter()
@@ -124,7 +130,14 @@ fn signals(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFileErro
             .find(|(e, _)| e.signal == event.signal && (e.t - event.t).abs() < 1e-9);
         if let Some((_, first)) = earlier {
             let reason = format!("two scripted events switch it at t = {} s", event.t);
-            return Err(conflict(event.signal, reason, &first.signal, &at.signal));
+            let help = "one event per signal and time: delete one, or move it to another time";
+            return Err(conflict(
+                event.signal,
+                reason,
+                &first.signal,
+                &at.signal,
+                help,
+            ));
         }
     }
     Ok(())
