@@ -1,5 +1,5 @@
 //! `rpl test`: the example programs' golden traces (through the same runner users call), the
-//! failure report of a changed program, bless, `--only`, skipped tests, sidecars and exit codes.
+//! failure report of a changed program, bless, `--only`, cells, sidecars and exit codes.
 //!
 //! `cargo run -- test programs --bless` rewrites the example programs' golden files; check the
 //! diff before committing them: `golden_traces_hold_what_the_programs_say` checks the blessed
@@ -56,7 +56,7 @@ fn example_programs_match_their_golden_traces() {
         .iter()
         .map(|r| r.case.name.as_str())
         .collect();
-    for required in ["approach", "arc", "io", "square", "tower"] {
+    for required in ["approach", "arc", "feeder", "io", "square", "tower"] {
         assert!(
             names.contains(&required),
             "programs/{required} is not tested"
@@ -91,8 +91,36 @@ fn golden_traces_hold_what_the_programs_say() {
             .unwrap()
             .starts_with(r#"{"t":0.000000,"kind":"signal","line":12,"signal":1,"on":true}"#)
     );
+    // feeder: its cell file scripts input 1003 on at t = 1.0 s and off at 4.0 s. The program
+    // WAITs at line 12 with the arm at rest until the input comes on, TYPEs in the same period,
+    // and the run ends when the input goes off (t = 4.000, the last row).
+    let feeder_events: Vec<String> = read("feeder.golden.jsonl")
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(
+        feeder_events[1],
+        r#"{"t":1.000000,"kind":"signal","line":12,"signal":1003,"on":true}"#
+    );
+    assert!(feeder_events[2].starts_with(r#"{"t":1.000000,"kind":"type","line":13,"#));
+    assert_eq!(
+        feeder_events.last().unwrap(),
+        r#"{"t":4.000000,"kind":"type","line":18,"text":"feeder cleared at t = 4"}"#
+    );
+    let feeder = rows(&read("feeder.golden.csv"));
+    let start = &feeder[0];
+    for row in feeder.iter().skip(1).take_while(|row| row[0] <= 1.0 + 1e-9) {
+        assert_eq!(
+            row[1..7],
+            start[1..7],
+            "the arm waits at rest at t = {}",
+            row[0]
+        );
+        assert_eq!(row[14], 12.0, "the wait is on line 12 at t = {}", row[0]);
+    }
+    assert!((feeder.last().unwrap()[0] - 4.0).abs() < 1e-9);
     // Every trace has one row per 4 ms period: t of row k is 0.004 k.
-    for name in ["tower", "square", "arc", "approach", "io"] {
+    for name in ["tower", "square", "arc", "approach", "io", "feeder"] {
         for (k, row) in rows(&read(&format!("{name}.golden.csv")))
             .iter()
             .enumerate()
@@ -234,19 +262,65 @@ fn only_filters_by_name_and_a_name_not_found_is_bad_usage() {
 }
 
 #[test]
-fn a_test_with_a_cell_file_is_skipped_not_passed() {
-    let dir = scratch("skipped");
+fn a_test_runs_in_its_cell_and_a_bad_cell_file_fails_it() {
+    let dir = scratch("cell");
     copy_example("io", &dir);
-    copy_example("arc", &dir);
-    std::fs::write(dir.join("arc.cell.toml"), "# the block-tower cell\n").unwrap();
+    copy_example("feeder", &dir);
+    // feeder's scripted input comes from its sibling cell file: without one (the default cell
+    // has no events) its WAIT could never end, so passing shows the file was used.
+    std::fs::copy(
+        programs_dir().join("feeder.cell.toml"),
+        dir.join("feeder.cell.toml"),
+    )
+    .unwrap();
+    std::fs::write(dir.join("io.cell.toml"), "[table]\nheight = \"low\"\n").unwrap();
     let out = rpl(&["test", dir.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
-    assert!(text.contains("skipped "), "{text}");
-    assert!(text.contains("arc.cell.toml"), "{text}");
-    assert_eq!(
-        text.lines().last().unwrap(),
-        "1 passed, 0 failed, 1 skipped"
+    assert!(
+        text.contains("ok      ") && text.contains("feeder.rpl"),
+        "{text}"
+    );
+    assert!(
+        text.contains("FAILED  ") && text.contains("io.rpl"),
+        "{text}"
+    );
+    assert!(text.contains("rpl::cell::wrong_type"), "{text}");
+    assert!(text.contains("io.cell.toml"), "{text}");
+    assert_eq!(text.lines().last().unwrap(), "1 passed, 1 failed");
+}
+
+#[test]
+fn a_sidecar_names_the_cell() {
+    let dir = scratch("sidecar-cell");
+    copy_example("feeder", &dir);
+    std::fs::create_dir_all(dir.join("cells")).unwrap();
+    std::fs::copy(
+        programs_dir().join("feeder.cell.toml"),
+        dir.join("cells").join("feeder.toml"),
+    )
+    .unwrap();
+    // Relative to the sidecar.
+    std::fs::write(
+        dir.join("feeder.test.toml"),
+        "cell = \"cells/feeder.toml\"\n",
+    )
+    .unwrap();
+    let out = rpl(&["test", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
+    assert_eq!(stdout(&out).lines().last().unwrap(), "1 passed, 0 failed");
+    // A built-in cell by name; an unknown name fails the test with the diagnostic.
+    copy_example("io", &dir);
+    std::fs::write(dir.join("io.test.toml"), "cell = \"empty\"\n").unwrap();
+    let out = rpl(&["test", dir.to_str().unwrap(), "--only", "io"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
+    std::fs::write(dir.join("io.test.toml"), "cell = \"nonesuch\"\n").unwrap();
+    let out = rpl(&["test", dir.to_str().unwrap(), "--only", "io"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    assert!(
+        stdout(&out).contains("rpl::cell::unknown_cell"),
+        "{}",
+        stdout(&out)
     );
 }
 

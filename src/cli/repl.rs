@@ -14,6 +14,7 @@ use std::path::PathBuf;
 use std::rc::Rc;
 
 use super::{Status, eprint_diagnostic};
+use crate::cell::{DEFAULT_CELL, load_cell};
 use crate::monitor::{Output, Session, SessionOptions};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 
@@ -24,6 +25,10 @@ pub struct Args {
     /// A built-in robot's name (see `rpl robots`) or a robot file
     #[arg(long, default_value = DEFAULT_ROBOT)]
     pub robot: String,
+    /// The cell around the arm: a built-in cell (`tower`, the notes' block-tower task; `empty`)
+    /// or a cell file (TOML, see the README)
+    #[arg(long, default_value = DEFAULT_CELL)]
+    pub cell: String,
     /// Control period, seconds
     #[arg(long, default_value_t = 0.004)]
     pub dt: f64,
@@ -47,6 +52,13 @@ pub fn run(args: Args) -> Status {
             return Status::BadInput;
         }
     };
+    let cell = match load_cell(&args.cell) {
+        Ok(cell) => cell,
+        Err(err) => {
+            eprint_diagnostic(&err);
+            return Status::BadInput;
+        }
+    };
     let terminal = std::io::stdin().is_terminal() && std::io::stdout().is_terminal();
     let mut options = SessionOptions {
         color: terminal,
@@ -57,6 +69,7 @@ pub fn run(args: Args) -> Status {
     // The session is built where it is used: on the terminal front-end's worker thread.
     let make = move || {
         let mut session = Session::new(robot, options);
+        session.engine.controller_mut().set_cell(cell);
         let mut start = Output::default();
         for file in &files {
             session.load_file(file, &mut start);

@@ -1,11 +1,13 @@
-//! `rpl run FILE [PROGRAM] [--robot R] [--trace T.csv] [--events E.jsonl] [--dt S]`: runs a
-//! program on the simulated arm, prints its TYPE output and a one-line summary. Exit status 0
-//! when it ends normally, 1 on a runtime error, 2 for bad usage or a file that does not load.
+//! `rpl run FILE [PROGRAM] [--robot R] [--cell C] [--trace T.csv] [--events E.jsonl] [--dt S]`:
+//! runs a program on the simulated arm in a cell (default: the block-tower cell), prints its
+//! TYPE output and a one-line summary. Exit status 0 when it ends normally, 1 on a runtime
+//! error, 2 for bad usage or a file (program, robot, cell) that does not load.
 
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
 
 use super::{Status, eprint_diagnostic};
+use crate::cell::{DEFAULT_CELL, load_cell};
 use crate::fsutil::write_atomic;
 use crate::interp::{EngineOptions, Finish, Host, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
@@ -23,6 +25,11 @@ pub struct Args {
     /// A built-in robot's name (see `rpl robots`) or a robot file
     #[arg(long, default_value = DEFAULT_ROBOT)]
     pub robot: String,
+    /// The cell around the arm: a built-in cell (`tower`, the notes' block-tower task with
+    /// blocks A, B, C and D, force sensor on input 1001, part-present on 1002; `empty`, nothing)
+    /// or a cell file (TOML, see the README)
+    #[arg(long, default_value = DEFAULT_CELL)]
+    pub cell: String,
     /// Write the joint trace (CSV, one row per control period)
     #[arg(long)]
     pub trace: Option<PathBuf>,
@@ -81,6 +88,13 @@ pub fn run(args: Args) -> Status {
             return Status::BadInput;
         }
     };
+    let cell = match load_cell(&args.cell) {
+        Ok(cell) => cell,
+        Err(err) => {
+            eprint_diagnostic(&err);
+            return Status::BadInput;
+        }
+    };
     let joints = robot.dof();
     let mut options = EngineOptions::default();
     options.controller.plan.dt = args.dt;
@@ -96,6 +110,7 @@ pub fn run(args: Args) -> Status {
     for warning in &parse.diagnostics {
         eprint_diagnostic(&warning.with_source(&name, &source));
     }
+    engine.controller_mut().set_cell(cell);
     let trace_buffer = SharedBuffer::default();
     let events_buffer = SharedBuffer::default();
     if args.trace.is_some() {

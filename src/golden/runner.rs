@@ -7,6 +7,7 @@ use super::GoldenError;
 use super::compare::{Trace, compare_events, compare_traces};
 use super::discover::{TestCase, discover};
 use super::sidecar::TestConfig;
+use crate::cell::{DEFAULT_CELL, load_cell};
 use crate::fsutil::write_atomic;
 use crate::interp::{BufferHost, EngineOptions, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
@@ -111,8 +112,8 @@ pub struct Recording {
     pub output: Vec<String>,
 }
 
-/// Runs a test's program on its robot with its settings and records trace and events; `Err` with
-/// the reason when it cannot load or stops with an error.
+/// Runs a test's program on its robot, in its cell, with its settings and records trace and
+/// events; `Err` with the reason when it cannot load or stops with an error.
 pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String> {
     let robot_spec = if case.robot_file.is_file() {
         case.robot_file.display().to_string()
@@ -123,6 +124,16 @@ pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String>
     };
     let robot =
         load_robot(&robot_spec).map_err(|err| indent(&crate::diagnostic::render_plain(&err)))?;
+    // As `rpl run`: the sibling cell file, else the sidecar's, else the default cell.
+    let cell_spec = if case.cell_file.is_file() {
+        case.cell_file.display().to_string()
+    } else if let Some(cell) = &config.cell {
+        relative_to_sidecar(case, cell)
+    } else {
+        DEFAULT_CELL.to_string()
+    };
+    let cell =
+        load_cell(&cell_spec).map_err(|err| indent(&crate::diagnostic::render_plain(&err)))?;
     let joints = robot.dof();
     let name = case.program.display().to_string();
     let source = std::fs::read(&case.program)
@@ -143,6 +154,7 @@ pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String>
             rendered.join("")
         ))
     })?;
+    engine.controller_mut().set_cell(cell);
     let trace = SharedBuffer::default();
     let events = SharedBuffer::default();
     let sink = TraceFile::new(trace.clone(), joints)
@@ -177,13 +189,14 @@ pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String>
     })
 }
 
-fn relative_to_sidecar(case: &TestCase, robot: &str) -> String {
-    let looks_like_file = robot.ends_with(".toml") || robot.contains('/');
+/// A sidecar's `robot` or `cell`: a built-in name as it is, a file relative to the sidecar.
+fn relative_to_sidecar(case: &TestCase, name_or_file: &str) -> String {
+    let looks_like_file = name_or_file.ends_with(".toml") || name_or_file.contains('/');
     match case.sidecar.parent() {
-        Some(dir) if looks_like_file && Path::new(robot).is_relative() => {
-            dir.join(robot).display().to_string()
+        Some(dir) if looks_like_file && Path::new(name_or_file).is_relative() => {
+            dir.join(name_or_file).display().to_string()
         }
-        _ => robot.to_string(),
+        _ => name_or_file.to_string(),
     }
 }
 
@@ -212,16 +225,6 @@ pub fn run_test(case: &TestCase, bless: bool) -> Outcome {
     } else {
         TestConfig::default()
     };
-    let cell = if case.cell_file.is_file() {
-        Some(case.cell_file.display().to_string())
-    } else {
-        config.cell.clone()
-    };
-    if let Some(cell) = cell {
-        return Outcome::Skipped {
-            reason: format!("runs in cell {cell}, and cells are not simulated yet"),
-        };
-    }
     if !bless && !case.golden_trace.is_file() {
         return Outcome::Failed {
             report: format!(
