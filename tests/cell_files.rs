@@ -506,3 +506,50 @@ fn unreadable_cell_file() {
     assert_eq!(code_of(&err), "rpl::cell::unreadable");
     assert!(render_plain(&err).contains("no/such/dir/x.cell.toml"));
 }
+
+#[test]
+fn the_readme_example_loads() {
+    let readme = include_str!("../README.md");
+    let section = &readme[readme.find("## Cell files").expect("a Cell files section")..];
+    let start = section.find("```toml\n").expect("a TOML example") + "```toml\n".len();
+    let end = start + section[start..].find("```").unwrap();
+    let cell = parse_cell(&section[start..end], "README.md").unwrap();
+    assert_eq!(
+        (
+            cell.boxes.len(),
+            cell.obstacles.len(),
+            cell.sensors.len(),
+            cell.events.len()
+        ),
+        (1, 1, 1, 1)
+    );
+}
+
+#[test]
+fn an_empty_file_is_an_empty_cell_named_after_the_file() {
+    let cell = parse_cell("", "cells/bare.toml").unwrap();
+    assert_eq!(cell.name, "bare");
+    assert!(cell.table.is_none() && cell.boxes.is_empty() && cell.sensors.is_empty());
+    assert!(cell.obstacles.is_empty() && cell.events.is_empty());
+}
+
+#[test]
+fn part_present_may_be_spelt_with_a_hyphen() {
+    let text = "[[sensors]]\nname = \"jaws\"\nkind = \"Part-Present\"\nsignal = 1002\n";
+    let cell = parse_cell(text, "jaws.cell.toml").unwrap();
+    assert_eq!(cell.sensors[0].kind, SensorKind::PartPresent);
+    assert_eq!(cell.sensors[0].signal, Some(1002));
+}
+
+#[test]
+fn a_box_partly_over_the_table_edge_rests_and_one_beyond_it_floats() {
+    // Table x -300..300; a 40 mm box centred at x = 310 overhangs by 30 mm but still has 10 mm of
+    // its footprint on the table; at x = 330 it is wholly beyond the edge (x 310..350).
+    let text = |x: f64| {
+        format!(
+            "[table]\nheight = 0\nsize = [600, 600]\n[[boxes]]\nname = \"b\"\nsize = [40, 40, 40]\nxyz = [{x}, 0, 20]\n"
+        )
+    };
+    assert!(parse_cell(&text(310.0), "edge.cell.toml").is_ok());
+    assert_eq!(code_of(&error_of(&text(330.0))), "rpl::cell::floating");
+}

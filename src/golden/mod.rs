@@ -2,7 +2,7 @@
 //!
 //! A test is a program `NAME.rpl` with a golden trace `NAME.golden.csv` next to it and, optionally,
 //! golden events `NAME.golden.jsonl`, a sidecar `NAME.test.toml` ([`TestConfig`]: tolerances,
-//! program, PROMPT answers, dt, robot), a robot file `NAME.robot.toml` and a cell file
+//! program, PROMPT answers, dt, robot, cell), a robot file `NAME.robot.toml` and a cell file
 //! `NAME.cell.toml`. [`run_tests`] finds the tests under paths ([`discover`]), runs each program on
 //! the simulated arm and compares its trace with the golden one numerically, column by column
 //! ([`compare_traces`]), and its events line by line ([`compare_events`]); with `bless` it writes
