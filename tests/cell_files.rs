@@ -553,3 +553,44 @@ fn a_box_partly_over_the_table_edge_rests_and_one_beyond_it_floats() {
     assert!(parse_cell(&text(310.0), "edge.cell.toml").is_ok());
     assert_eq!(code_of(&error_of(&text(330.0))), "rpl::cell::floating");
 }
+
+#[test]
+fn tower_program_motions_clear_the_table_and_block_d() {
+    // Every sample of programs/tower.rpl's golden trace (columns t, j1..j6, x, y, z, ...): over
+    // the table the tool point stays above its top (the gripper closes at block centres, 25 mm
+    // above it), never enters D, and over D's footprint widened by half a block (25 mm each
+    // side, where a carried block would overhang it) it is high enough that a carried block's
+    // bottom, 25 mm below the tool point, is above D's top.
+    let cell = builtin_cell("tower").unwrap();
+    let table = cell.table.as_ref().unwrap();
+    let d = Upright::of(cell.obstacles[0].size, &cell.obstacles[0].pose).unwrap();
+    let trace = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/programs/tower.golden.csv"
+    ))
+    .unwrap();
+    let mut over_d = 0;
+    for line in trace.lines().skip(1) {
+        let row: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (t, x, y, z) = (row[0], row[7], row[8], row[9]);
+        let on_table = (x - table.centre[0]).abs() <= table.size[0] / 2.0
+            && (y - table.centre[1]).abs() <= table.size[1] / 2.0;
+        if on_table {
+            assert!(
+                z >= table.height,
+                "t = {t}: the tool at z = {z} is in the table"
+            );
+        }
+        // D is axis-aligned: footprint x 500..600, y -50..50.
+        let near_d = (x - d.centre.x).abs() <= d.half[0] + 25.0
+            && (y - d.centre.y).abs() <= d.half[1] + 25.0;
+        if near_d {
+            over_d += 1;
+            assert!(
+                z - 25.0 > d.top,
+                "t = {t}: a carried block at z = {z} hits D"
+            );
+        }
+    }
+    assert!(over_d > 100, "the program passes over D ({over_d} samples)");
+}
