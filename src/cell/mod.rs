@@ -28,7 +28,7 @@ pub use layout::{CONTACT_TOLERANCE, Upright};
 pub struct Cell {
     /// The cell's name (`tower` for the built-in default).
     pub name: String,
-    /// One line saying what the cell is, for `rpl cells` and listings.
+    /// One line saying what the cell is (listed by `rpl run --help`).
     pub description: String,
     /// The table, or `None` for a cell without one (nothing below the arm).
     pub table: Option<Table>,
