@@ -118,8 +118,9 @@ pub(crate) enum Wait {
     Motion,
     /// A guarded motion: stop when `condition` holds.
     Guard { condition: crate::ast::Expr },
-    /// DELAY: this many periods.
-    Delay { periods: u64 },
+    /// DELAY: until the controller has run `until_tick` control periods. An end time rather
+    /// than a count, so a DELAY a REACT handler interrupted ends when it would have.
+    Delay { until_tick: u64 },
     /// OPENI / CLOSEI / RELAXI: the jaws.
     Gripper,
     /// GRASP: the jaws, then the check.
@@ -144,6 +145,8 @@ pub(crate) struct Frame {
     pub called_from: Option<CallSite>,
     /// The priority to restore on RETURN (reactions).
     pub saved_priority: Option<i64>,
+    /// A REACT handler's frame: the wait its reaction interrupted, taken up again on RETURN.
+    pub resume_wait: Option<Wait>,
 }
 
 /// An armed REACT / REACTI.
@@ -356,8 +359,10 @@ impl Engine {
             vars,
             called_from: None,
             saved_priority: None,
+            resume_wait: None,
         });
         self.wait = None;
+        self.priority = 0;
         self.state = RunState::Running;
         // `SPEED 100 ALWAYS` is assumed at each program start (spec section 3); the monitor
         // speed is the caller's and stays.
@@ -472,7 +477,7 @@ impl Engine {
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
                     self.tick(instr.line);
-                    return StepOutcome::Waiting { line: instr.line };
+                    return self.after_waiting_period(instr);
                 }
                 self.execute(instr, &program, host)
             }
@@ -540,6 +545,7 @@ impl Engine {
             for_state: Vec::new(),
             called_from: None,
             saved_priority: None,
+            resume_wait: None,
         });
         let mut result = Ok(());
         let mut steps_left = IMMEDIATE_STEP_BUDGET;
@@ -656,10 +662,10 @@ impl Engine {
         match flow {
             Flow::Next => frame.pc += 1,
             Flow::Jump(pc) => frame.pc = pc,
-            Flow::Stay => return StepOutcome::Waiting { line },
+            Flow::Stay => return self.after_waiting_period(instr),
             Flow::Wait(wait) => {
                 self.wait = Some(wait);
-                return StepOutcome::Waiting { line };
+                return self.after_waiting_period(instr);
             }
             Flow::Call(callee) => {
                 frame.pc += 1;
@@ -679,6 +685,9 @@ impl Engine {
                 let done = self.frames.pop().expect("frame");
                 if let Some(priority) = done.saved_priority {
                     self.priority = priority;
+                }
+                if let Some(wait) = done.resume_wait {
+                    self.wait = Some(wait);
                 }
                 if self.frames.is_empty() {
                     self.state = RunState::Finished(Finish::End);
@@ -701,10 +710,23 @@ impl Engine {
                 return StepOutcome::Finished(Finish::Halt);
             }
         }
-        if let Err(err) = self.check_reactions() {
+        // Between statements; the top frame may still be in a wait a REACT handler's RETURN
+        // has just given back.
+        let waiting = self.wait.is_some();
+        if let Err(err) = self.check_reactions(waiting) {
             return self.handle_error(err, instr);
         }
         StepOutcome::Ran { line }
+    }
+
+    /// After a control period in which the statement `instr` waits: reactions are tested every
+    /// period, so a REACT or REACTI can interrupt the wait.
+    fn after_waiting_period(&mut self, instr: &Instr) -> StepOutcome {
+        match self.check_reactions(true) {
+            Ok(true) => StepOutcome::Ran { line: instr.line },
+            Ok(false) => StepOutcome::Waiting { line: instr.line },
+            Err(err) => self.handle_error(err, instr),
+        }
     }
 
     /// The call chain of the current frame, outermost first.
@@ -782,6 +804,7 @@ impl Engine {
                 vars: HashMap::new(),
                 called_from,
                 saved_priority: Some(self.priority),
+                resume_wait: None,
             });
             return StepOutcome::Ran { line: instr.line };
         }

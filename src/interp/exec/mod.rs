@@ -299,7 +299,9 @@ impl Engine {
                 Ok(if periods == 0 {
                     Flow::Next
                 } else {
-                    Flow::Wait(crate::interp::engine::Wait::Delay { periods })
+                    Flow::Wait(crate::interp::engine::Wait::Delay {
+                        until_tick: self.controller.ticks() + periods,
+                    })
                 })
             }
             StmtKind::Speed { .. }
@@ -571,6 +573,7 @@ impl Engine {
             vars,
             called_from,
             saved_priority: None,
+            resume_wait: None,
         })))
     }
 }

@@ -1,9 +1,10 @@
 //! Statements that wait (motion, guarded motion, DELAY, the jaws, GRASP) and the reactions
-//! (REACT, REACTI) checked between statements.
+//! (REACT, REACTI), tested after every statement and every control period of a wait.
 
 use std::collections::HashMap;
 
-use crate::interp::compile::{CompiledProgram, Instr};
+use crate::ast::StmtKind;
+use crate::interp::compile::{CompiledProgram, Instr, Op};
 use crate::interp::engine::{Engine, Flow, Frame, Wait};
 use crate::interp::runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
 use crate::sim::EventKind;
@@ -46,14 +47,16 @@ impl Engine {
                 }
                 Ok(Flow::Wait(Wait::Guard { condition }))
             }
-            Wait::Delay { periods } => {
+            Wait::Delay { until_tick } => {
+                // A DELAY taken up again after a REACT handler may already be over.
+                if self.controller.ticks() >= until_tick {
+                    return Ok(Flow::Next);
+                }
                 self.tick(line);
-                if periods <= 1 {
+                if self.controller.ticks() >= until_tick {
                     Ok(Flow::Next)
                 } else {
-                    Ok(Flow::Wait(Wait::Delay {
-                        periods: periods - 1,
-                    }))
+                    Ok(Flow::Wait(Wait::Delay { until_tick }))
                 }
             }
             Wait::Gripper => {
@@ -91,8 +94,25 @@ impl Engine {
         }
     }
 
-    /// Fires armed reactions whose signal condition became true, highest priority first.
-    pub(crate) fn check_reactions(&mut self) -> Result<(), RuntimeError> {
+    /// Fires the armed reaction of highest priority whose signal condition became true, if its
+    /// priority exceeds the program's (V+: LOCK raises the program priority; the handler runs
+    /// at the reaction's priority; RETURN restores the old one). A reaction fires once and is
+    /// disarmed. `waiting` says the top frame is stuck in its current statement (a motion in
+    /// progress it waits for, BREAK, DELAY, WAIT, the jaws, a guarded motion):
+    ///
+    /// - REACTI brakes the arm (a `stop` event, reason `reacti`), drops the motion and the
+    ///   wait, and the program goes on *after* the interrupted statement when the handler
+    ///   returns (the end of the program, RETURN, STOP, HALT and PAUSE are not skipped: they run
+    ///   after the handler);
+    /// - REACT leaves the arm alone and suspends the wait in the handler's frame: after RETURN
+    ///   the interrupted statement waits again (a WAIT re-tests its condition, a DELAY keeps its
+    ///   end time, a motion statement waits for the motion in progress).
+    ///
+    /// Returns whether a handler was entered.
+    pub(crate) fn check_reactions(&mut self, waiting: bool) -> Result<bool, RuntimeError> {
+        if self.reactions.is_empty() {
+            return Ok(false);
+        }
         let mut fire = None;
         for (i, reaction) in self.reactions.iter_mut().enumerate() {
             let on = self.controller.signals().is_on(reaction.signal.abs());
@@ -104,6 +124,7 @@ impl Engine {
                 reaction.last = false;
             }
             if rising && reaction.priority > self.priority {
+                // The first armed wins a tie of priorities.
                 match fire {
                     Some((_, priority)) if priority >= reaction.priority => {}
                     _ => fire = Some((i, reaction.priority)),
@@ -111,7 +132,7 @@ impl Engine {
             }
         }
         let Some((index, _)) = fire else {
-            return Ok(());
+            return Ok(false);
         };
         let reaction = self.reactions.remove(index);
         let line = self.current_line().unwrap_or(0);
@@ -122,9 +143,6 @@ impl Engine {
                 program: reaction.program.clone(),
             },
         );
-        if reaction.immediate {
-            self.controller.abort_motion("reacti", line);
-        }
         let key = reaction.program.to_ascii_lowercase();
         let Some(program) = self.programs.get(&key).cloned() else {
             return Err(RuntimeError::new(
@@ -133,6 +151,19 @@ impl Engine {
                 },
                 self.here_span(),
             ));
+        };
+        let resume_wait = if reaction.immediate {
+            self.controller.abort_motion("reacti", line);
+            if waiting {
+                self.wait = None;
+                let frame = self.frames.last_mut().expect("frame");
+                if !ends_run(&frame.program.code[frame.pc].op) {
+                    frame.pc += 1;
+                }
+            }
+            None
+        } else {
+            self.wait.take()
         };
         let caller = self.frames.last().expect("frame");
         let called_from = Some(CallSite {
@@ -149,7 +180,21 @@ impl Engine {
             vars: HashMap::new(),
             called_from,
             saved_priority: Some(saved),
+            resume_wait,
         });
-        Ok(())
+        Ok(true)
+    }
+}
+
+/// Instructions a REACTI does not skip when it interrupts their wait for the motion: they end
+/// or suspend the run, which must still happen after the handler.
+fn ends_run(op: &Op) -> bool {
+    match op {
+        Op::End => true,
+        Op::Stmt(stmt) => matches!(
+            stmt.kind,
+            StmtKind::Return | StmtKind::Stop | StmtKind::Halt | StmtKind::Pause
+        ),
+        _ => false,
     }
 }
