@@ -192,6 +192,10 @@ pub struct Engine {
     steps: u64,
     /// The call stack of a run that failed, kept for the monitor's RETRY and PROCEED.
     failed_frames: Vec<Frame>,
+    /// While [`Engine::execute_statement_now`] runs: the depth of the call stack below the
+    /// immediate statement's frame. An error above it ends the statement only, never the
+    /// (paused) program underneath.
+    immediate_base: Option<usize>,
 }
 
 impl Engine {
@@ -244,6 +248,7 @@ impl Engine {
             triggered: false,
             steps: 0,
             failed_frames: Vec::new(),
+            immediate_base: None,
         }
     }
 
@@ -549,6 +554,7 @@ impl Engine {
         });
         let mut result = Ok(());
         let mut steps_left = IMMEDIATE_STEP_BUDGET;
+        let outer_base = self.immediate_base.replace(depth);
         while self.frames.len() > depth {
             // A statement that never ends (WAIT on a condition that never holds, CALL of an
             // endless program) must not hang the monitor.
@@ -571,20 +577,19 @@ impl Engine {
             }
             match self.step(host) {
                 StepOutcome::Error(err) => {
+                    // `handle_error` has already dropped the immediate frames (only those).
                     result = Err(*err);
-                    self.frames.truncate(depth);
                     break;
                 }
                 StepOutcome::Finished(_) | StepOutcome::Paused { .. } => break,
                 _ => {}
             }
         }
+        self.immediate_base = outer_base;
         self.wait = saved_wait;
-        self.state = match (&result, saved_state) {
-            (Ok(()), state) => state,
-            (Err(_), RunState::Running | RunState::Paused) if depth > 0 => RunState::Paused,
-            (Err(_), state) => state,
-        };
+        // Success or failure, the program underneath is as it was: paused stays paused (and
+        // resumable), running goes on running.
+        self.state = saved_state;
         result
     }
 
@@ -775,6 +780,27 @@ impl Engine {
 
     fn handle_error(&mut self, err: RuntimeError, instr: &Instr) -> StepOutcome {
         let err = self.locate(err);
+        if let Some(depth) = self.immediate_base
+            && self.frames.len() > depth
+        {
+            // An immediate statement (or a program it called) failed: the arm brakes, the
+            // statement's frames go; the program underneath, if any, stays as it was (paused),
+            // and no REACTE trap runs: the monitor reports the error.
+            self.controller.abort_motion("error", err.line);
+            while self.controller.is_moving() {
+                self.controller.tick(err.line);
+            }
+            self.controller.record(
+                err.line,
+                EventKind::Error {
+                    code: err.code_str(),
+                    message: err.message(),
+                },
+            );
+            self.frames.truncate(depth);
+            self.wait = None;
+            return StepOutcome::Error(Box::new(err));
+        }
         if let Some(trap) = self.error_trap.take()
             && let Some(program) = self.programs.get(&trap).cloned()
         {
