@@ -11,7 +11,9 @@
 //! running program (the monitor stays), Ctrl-D quits.
 
 use std::borrow::Cow;
+use std::cell::{Cell, RefCell};
 use std::path::PathBuf;
+use std::rc::Rc;
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -28,7 +30,7 @@ use super::Status;
 use crate::lexer::Kw;
 use crate::monitor::command::{COMMANDS, SWITCHES};
 use crate::monitor::help::STATEMENTS;
-use crate::monitor::{Output, Session};
+use crate::monitor::{Output, Session, TerminalPrompt};
 
 /// Simulated time one advance may run under `--fast`, in control periods.
 const FAST_PERIODS: u64 = 250;
@@ -44,6 +46,37 @@ struct Reply {
     text: String,
     prompt: String,
     quit: bool,
+}
+
+/// What the worker sends the editor.
+enum ToEditor {
+    /// The answer to the line sent last.
+    Reply(Reply),
+    /// A PROMPT of the line being handled (the editor waits for its reply): show `text`, read
+    /// one line with `question` as the prompt and send it back.
+    Ask { text: String, question: String },
+}
+
+/// Waits for the reply to the line just sent; a PROMPT on the way is answered from the
+/// terminal, with the PROMPT text as rustyline's prompt. `None` when the worker has gone.
+fn wait_reply(
+    editor: &mut Editor<MonitorHelper, DefaultHistory>,
+    to_worker: &mpsc::Sender<Request>,
+    replies: &mpsc::Receiver<ToEditor>,
+) -> Option<Reply> {
+    loop {
+        match replies.recv().ok()? {
+            ToEditor::Reply(reply) => return Some(reply),
+            ToEditor::Ask { text, question } => {
+                print!("{text}");
+                let request = match editor.readline(&question) {
+                    Ok(line) => Request::Line(line),
+                    Err(_) => Request::Interrupt,
+                };
+                to_worker.send(request).ok()?;
+            }
+        }
+    }
 }
 
 /// The history file: see the module documentation.
@@ -77,17 +110,17 @@ where
     }
     let printer = editor.create_external_printer().ok();
     let (to_worker, requests) = mpsc::channel::<Request>();
-    let (to_editor, replies) = mpsc::channel::<Reply>();
+    let (to_editor, replies) = mpsc::channel::<ToEditor>();
     let worker_names = names.clone();
     let worker = std::thread::spawn(move || {
         worker(make, fast, requests, to_editor, printer, worker_names);
     });
-    let mut prompt = match replies.recv() {
-        Ok(reply) => {
+    let mut prompt = match wait_reply(&mut editor, &to_worker, &replies) {
+        Some(reply) => {
             print!("{}", reply.text);
             reply.prompt
         }
-        Err(_) => return Status::Failed,
+        None => return Status::Failed,
     };
     loop {
         match editor.readline(&prompt) {
@@ -98,7 +131,9 @@ where
                 if to_worker.send(Request::Line(line)).is_err() {
                     break;
                 }
-                let Ok(reply) = replies.recv() else { break };
+                let Some(reply) = wait_reply(&mut editor, &to_worker, &replies) else {
+                    break;
+                };
                 print!("{}", reply.text);
                 prompt = reply.prompt;
                 if reply.quit {
@@ -109,7 +144,9 @@ where
                 if to_worker.send(Request::Interrupt).is_err() {
                     break;
                 }
-                let Ok(reply) = replies.recv() else { break };
+                let Some(reply) = wait_reply(&mut editor, &to_worker, &replies) else {
+                    break;
+                };
                 print!("{}", reply.text);
                 prompt = reply.prompt;
             }
@@ -136,18 +173,30 @@ fn worker<F, P>(
     make: F,
     fast: bool,
     requests: mpsc::Receiver<Request>,
-    replies: mpsc::Sender<Reply>,
-    mut printer: Option<P>,
+    replies: mpsc::Sender<ToEditor>,
+    printer: Option<P>,
     names: Arc<Mutex<Vec<String>>>,
 ) where
     F: FnOnce() -> (Session, Output),
-    P: ExternalPrinter,
+    P: ExternalPrinter + 'static,
 {
     let (mut session, start) = make();
-    let reply = |session: &Session, text: String| Reply {
-        text,
-        prompt: session.prompt(),
-        quit: session.quit_requested(),
+    // Shared with the PROMPT of a running program, which reads its answer from the editor.
+    let requests = Rc::new(requests);
+    let printer = Rc::new(RefCell::new(printer));
+    let handling_line = Rc::new(Cell::new(false));
+    session.set_terminal_prompt(terminal_prompt(
+        requests.clone(),
+        replies.clone(),
+        printer.clone(),
+        handling_line.clone(),
+    ));
+    let reply = |session: &Session, text: String| {
+        ToEditor::Reply(Reply {
+            text,
+            prompt: session.prompt(),
+            quit: session.quit_requested(),
+        })
     };
     let publish = |session: &Session| {
         if let Ok(mut list) = names.lock() {
@@ -184,7 +233,9 @@ fn worker<F, P>(
         let was_executing = session.is_executing();
         match request {
             Some(Request::Line(line)) => {
+                handling_line.set(true);
                 let out = session.handle_line(&line);
+                handling_line.set(false);
                 publish(&session);
                 if replies.send(reply(&session, out.text)).is_err() {
                     return;
@@ -226,6 +277,10 @@ fn worker<F, P>(
             continue;
         }
         let out = session.advance(periods);
+        if session.is_executing() && !fast {
+            // A PROMPT waited for the user: that time is not owed to the simulation.
+            clock = Instant::now();
+        }
         if !out.text.is_empty() {
             let text = if session.is_executing() {
                 out.text
@@ -233,15 +288,62 @@ fn worker<F, P>(
                 // The run ended: say which prompt is current now.
                 format!("{}{}", out.text, session.prompt().trim_end())
             };
-            match &mut printer {
-                Some(printer) => {
-                    let _ = printer.print(text);
-                }
-                None => print!("{text}"),
-            }
+            show(&printer, text);
             publish(&session);
         }
     }
+}
+
+/// Prints above the line being edited (or plainly without an external printer).
+fn show<P: ExternalPrinter>(printer: &RefCell<Option<P>>, text: String) {
+    match &mut *printer.borrow_mut() {
+        Some(printer) => {
+            let _ = printer.print(text);
+        }
+        None => print!("{text}"),
+    }
+}
+
+/// The PROMPT of a program run from the terminal. While the worker handles a typed line (an
+/// immediate statement, or a CALL), the editor waits for that line's reply: the question goes
+/// to it and becomes rustyline's prompt. While a program runs between lines (EXECUTE), the
+/// editor is already reading at the `*` prompt: the question is printed above that line and
+/// the next line typed is the answer. Ctrl-C instead of an answer gives no input (the PROMPT
+/// fails with `rpl::runtime::no_input`, which stops the program).
+fn terminal_prompt<P: ExternalPrinter + 'static>(
+    requests: Rc<mpsc::Receiver<Request>>,
+    replies: mpsc::Sender<ToEditor>,
+    printer: Rc<RefCell<Option<P>>>,
+    handling_line: Rc<Cell<bool>>,
+) -> TerminalPrompt {
+    Box::new(move |before: &str, question: &str| {
+        let in_line = handling_line.get();
+        if in_line {
+            replies
+                .send(ToEditor::Ask {
+                    text: before.to_string(),
+                    question: question.to_string(),
+                })
+                .ok()?;
+        } else {
+            show(&printer, format!("{before}PROMPT: {question}"));
+        }
+        let answer = match requests.recv().ok()? {
+            Request::Line(line) => Some(line),
+            Request::Interrupt => None,
+        };
+        if !in_line {
+            // The editor sent the answer as a line of its own and waits for its reply.
+            replies
+                .send(ToEditor::Reply(Reply {
+                    text: String::new(),
+                    prompt: "* ".to_string(),
+                    quit: false,
+                }))
+                .ok()?;
+        }
+        answer
+    })
 }
 
 /// Completion, hints and highlighting for the monitor.

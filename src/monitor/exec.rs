@@ -241,7 +241,11 @@ impl Session {
                 ));
                 break;
             }
+            // The output so far goes into the host for the step: a terminal PROMPT shows it
+            // (and takes it) before its question.
+            host.pending = std::mem::take(&mut out.text);
             let outcome = self.engine.step(&mut host as &mut dyn Host);
+            out.text = std::mem::take(&mut host.pending);
             for text in host.lines.drain(..) {
                 out.line(text);
             }

@@ -640,11 +640,27 @@ impl std::fmt::Debug for Session {
 /// Where PROMPT answers come from: see [`Session::set_prompt_answers`].
 pub type PromptAnswers = Box<dyn FnMut(&str) -> Option<String>>;
 
+/// A terminal's PROMPT: called with the TYPE output of the run not yet shown (each line ending
+/// in a line break) and the question; shows both and reads the answer. See
+/// [`Session::set_terminal_prompt`].
+pub type TerminalPrompt = Box<dyn FnMut(&str, &str) -> Option<String>>;
+
+/// How PROMPT reads its answer.
+pub(crate) enum PromptSource {
+    /// From a script: the question and the answer go into the transcript on one line.
+    Script(PromptAnswers),
+    /// From a terminal, which shows the question itself.
+    Terminal(TerminalPrompt),
+}
+
 /// TYPE lines of the engine, collected for the output; PROMPT answers from the front-end.
 #[derive(Default)]
 pub(crate) struct MonitorHost {
     pub lines: Vec<String>,
-    pub answers: Option<PromptAnswers>,
+    pub answers: Option<PromptSource>,
+    /// Output of the current advance not handed to the front-end yet (moved in and out around
+    /// each step), so that a terminal PROMPT shows it before the question.
+    pub pending: String,
 }
 
 impl Host for MonitorHost {
@@ -653,11 +669,25 @@ impl Host for MonitorHost {
     }
 
     fn prompt(&mut self, text: &str) -> Option<String> {
-        let answer = self.answers.as_mut().and_then(|answer| answer(text));
-        // The transcript shows the question and the answer on one line.
-        let shown = answer.as_deref().unwrap_or("").trim_end();
-        self.lines.push(format!("{text}{shown}"));
-        answer
+        match self.answers.as_mut() {
+            None => None,
+            Some(PromptSource::Script(answer)) => {
+                let answer = answer(text);
+                // The transcript shows the question and the answer on one line.
+                let shown = answer.as_deref().unwrap_or("").trim_end();
+                self.lines.push(format!("{text}{shown}"));
+                answer
+            }
+            Some(PromptSource::Terminal(ask)) => {
+                // What the program typed before the question must show before it.
+                let mut before = std::mem::take(&mut self.pending);
+                for line in self.lines.drain(..) {
+                    before.push_str(&line);
+                    before.push('\n');
+                }
+                ask(&before, text)
+            }
+        }
     }
 }
 
@@ -665,6 +695,13 @@ impl Session {
     /// Sets where PROMPT reads its answers (the scripted front-end: the next input line).
     /// Without it a PROMPT has no input (`rpl::runtime::no_input`).
     pub fn set_prompt_answers(&mut self, answers: PromptAnswers) {
-        self.host.answers = Some(answers);
+        self.host.answers = Some(PromptSource::Script(answers));
+    }
+
+    /// Sets a terminal PROMPT (the rustyline front-end): `ask(output, question)` shows the run's
+    /// pending TYPE output and the question and returns the line typed (`None`: no input, the
+    /// PROMPT fails with `rpl::runtime::no_input`). The answer is not echoed into the output.
+    pub fn set_terminal_prompt(&mut self, ask: TerminalPrompt) {
+        self.host.answers = Some(PromptSource::Terminal(ask));
     }
 }
