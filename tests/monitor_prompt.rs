@@ -8,8 +8,11 @@ use std::rc::Rc;
 use rpl::monitor::{Session, SessionOptions};
 use rpl::robot::{DEFAULT_ROBOT, load_robot};
 
-/// A session whose terminal prompt answers from `answers` and records (output, question).
-fn session(answers: &[&str]) -> (Session, Rc<RefCell<Vec<(String, String)>>>) {
+/// What the terminal prompt was asked: (output shown first, question), in order.
+type Asked = Rc<RefCell<Vec<(String, String)>>>;
+
+/// A session whose terminal prompt answers from `answers` and records what it was asked.
+fn session(answers: &[&str]) -> (Session, Asked) {
     let mut session = Session::new(
         load_robot(DEFAULT_ROBOT).unwrap(),
         SessionOptions::default(),
