@@ -44,6 +44,12 @@ macro_rules! cases {
 }
 
 cases! {
+    bad_format_letter: program("    TYPE /Q3, x") => ["bad_format"];
+    format_decimals_not_taken: program("    TYPE /I5.2, x") => ["bad_format"];
+    format_slash_alone: program("    TYPE \"a\", /") => ["bad_format"];
+    format_space_after_slash: program("    TYPE / F8.2, x") => ["bad_format"];
+    misplaced_format_in_function: program("    x = SIN(/F8.2)") => ["misplaced_format"];
+    misplaced_format_operand: program("    DELAY /F3") => ["misplaced_format"];
     missing_expression_after_assign: program("    x = ") => ["expected_expression"];
     motion_without_operand: program("    MOVE") => ["operand_count"];
     misspelled_keyword_transposed: program("    MVOE p1") => ["unknown_statement"];

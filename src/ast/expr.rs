@@ -72,8 +72,78 @@ pub enum ExprKind {
     },
     /// A parenthesised expression. Kept because `(x)` passes `x` by value in a `CALL`.
     Paren(Box<Expr>),
+    /// A format specifier (`/F8.2`, `/C2`, `/N`): only an item of `TYPE` or an argument of
+    /// `$ENCODE`, where the parser accepts it.
+    Format(Format),
     /// Text the parser could not make sense of (a syntax error was reported for it).
     Error,
+}
+
+/// A format specifier of `TYPE` and `$ENCODE` (V+): `/` then a letter, then an optional width
+/// or count and, for `/F`, `/E` and `/G`, optional decimals (`/F8.2`, `/F.3`, `/I5`, `/C`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Format {
+    /// What it does.
+    pub kind: FormatKind,
+    /// The number after the letter (a field width, or a count), if written.
+    pub width: Option<u32>,
+    /// The number after the `.` (decimals), if written.
+    pub decimals: Option<u32>,
+}
+
+/// The kinds of format specifier.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FormatKind {
+    /// `/D`: numbers in the default form.
+    Default,
+    /// `/Fw.d`: fixed point.
+    Fixed,
+    /// `/Ew.d`: exponent form.
+    Exponent,
+    /// `/Gw.d`: fixed point when it fits in the field, else exponent form.
+    General,
+    /// `/Iw`: a whole number.
+    Integer,
+    /// `/Hw`: a whole number in hexadecimal.
+    Hex,
+    /// `/Ow`: a whole number in octal.
+    Octal,
+    /// `/Sn` (also `/Xn`): n spaces.
+    Spaces,
+    /// `/Cn`: n line breaks.
+    NewLines,
+    /// `/N`: no line break at the end of the TYPE output.
+    NoNewLine,
+    /// `/Bn`: the terminal bell, n times (nothing visible).
+    Bell,
+}
+
+impl FormatKind {
+    /// The canonical letter.
+    pub fn letter(self) -> char {
+        match self {
+            FormatKind::Default => 'D',
+            FormatKind::Fixed => 'F',
+            FormatKind::Exponent => 'E',
+            FormatKind::General => 'G',
+            FormatKind::Integer => 'I',
+            FormatKind::Hex => 'H',
+            FormatKind::Octal => 'O',
+            FormatKind::Spaces => 'S',
+            FormatKind::NewLines => 'C',
+            FormatKind::NoNewLine => 'N',
+            FormatKind::Bell => 'B',
+        }
+    }
+
+    /// Whether the specifier takes a number after the letter, and decimals after a `.`.
+    pub fn takes(self) -> (bool, bool) {
+        match self {
+            FormatKind::Default | FormatKind::NoNewLine => (false, false),
+            FormatKind::Fixed | FormatKind::Exponent | FormatKind::General => (true, true),
+            _ => (true, false),
+        }
+    }
 }
 
 /// Named constants.

@@ -148,7 +148,7 @@ pub(super) fn type_of(expr: &Expr, env: &Env) -> Option<Ty> {
         ExprKind::Number(_) | ExprKind::Constant(_) => Some(Ty::Real),
         ExprKind::String(_) => Some(Ty::Str),
         ExprKind::Variable(name) | ExprKind::Element { array: name, .. } => name_type(name, env),
-        ExprKind::WholeArray(_) | ExprKind::Error => None,
+        ExprKind::WholeArray(_) | ExprKind::Error | ExprKind::Format(_) => None,
         ExprKind::Call { builtin, .. } => builtin.and_then(result_type),
         ExprKind::Shift { .. } => Some(Ty::Trans),
         ExprKind::Unary { .. } => Some(Ty::Real),

@@ -86,9 +86,22 @@ pub fn expr(expression: &Expr) -> String {
             _ => format!("{} {} {}", expr(lhs), op.symbol(), expr(rhs)),
         },
         ExprKind::Paren(inner) => format!("({})", expr(inner)),
+        ExprKind::Format(format) => format_specifier(*format),
         // Only in modules with syntax errors, which are never formatted.
         ExprKind::Error => "?".to_string(),
     }
+}
+
+/// A format specifier in canonical form: upper-case letter, numbers as written (`/F8.2`, `/C`).
+fn format_specifier(format: crate::ast::Format) -> String {
+    let mut text = format!("/{}", format.kind.letter());
+    if let Some(width) = format.width {
+        text.push_str(&width.to_string());
+    }
+    if let Some(decimals) = format.decimals {
+        text.push_str(&format!(".{decimals}"));
+    }
+    text
 }
 
 fn constant_word(constant: Constant) -> &'static str {

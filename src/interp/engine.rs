@@ -196,6 +196,8 @@ pub struct Engine {
     /// immediate statement's frame. An error above it ends the statement only, never the
     /// (paused) program underneath.
     immediate_base: Option<usize>,
+    /// TYPE text after a `/N`, waiting for the rest of its line.
+    pub(crate) type_pending: String,
 }
 
 impl Engine {
@@ -249,6 +251,7 @@ impl Engine {
             steps: 0,
             failed_frames: Vec::new(),
             immediate_base: None,
+            type_pending: String::new(),
         }
     }
 
@@ -487,10 +490,19 @@ impl Engine {
                 self.execute(instr, &program, host)
             }
         };
-        match result {
+        let outcome = match result {
             Ok(flow) => self.apply(flow, instr),
             Err(err) => self.handle_error(err, instr),
+        };
+        // A run that stops shows the text a `TYPE /N` left on its line.
+        if !matches!(
+            outcome,
+            StepOutcome::Ran { .. } | StepOutcome::Waiting { .. }
+        ) && !self.type_pending.is_empty()
+        {
+            host.type_line(&std::mem::take(&mut self.type_pending));
         }
+        outcome
     }
 
     /// Runs one statement at once, as the monitor's `DO`: to completion, waiting for its
@@ -586,6 +598,9 @@ impl Engine {
             }
         }
         self.immediate_base = outer_base;
+        if !self.type_pending.is_empty() {
+            host.type_line(&std::mem::take(&mut self.type_pending));
+        }
         self.wait = saved_wait;
         // Success or failure, the program underneath is as it was: paused stays paused (and
         // resumable), running goes on running.

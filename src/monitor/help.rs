@@ -197,7 +197,11 @@ pub const STATEMENTS: &[(&str, &str, &str)] = &[
         "call a program; a bare variable is passed by reference",
     ),
     ("RETURN", "RETURN", "leave the current program"),
-    ("TYPE", "TYPE items", "print text and values"),
+    (
+        "TYPE",
+        "TYPE items",
+        "print text and values; formats /Fw.d /Ew.d /Gw.d /Iw /Hw /Ow /D, /Sn spaces, /Cn lines, /N no line break",
+    ),
     (
         "PROMPT",
         "PROMPT \"text\", var",

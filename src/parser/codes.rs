@@ -50,6 +50,12 @@ codes! {
         "A line that starts with something that cannot begin a statement.";
     AssignInCondition => "assign_in_condition",
         "`=` (assignment) used where a condition is expected; comparison is `==`.";
+    BadFormat => "bad_format",
+        "A TYPE / $ENCODE format specifier that does not exist or has numbers it does not take \
+         (`/Q3`, `/I5.2`, `/N2`), or a `/` with no letter after it.";
+    MisplacedFormat => "misplaced_format",
+        "A format specifier (`/F8.2`) where a value is needed: outside TYPE items and $ENCODE \
+         arguments.";
     UnknownFunction => "unknown_function",
         "A name followed by `(` that is not a built-in function.";
     UnsupportedFunction => "unsupported_function",

@@ -132,7 +132,7 @@ pub(crate) fn number_value(text: &str) -> f64 {
 
 fn call(
     function: Name,
-    args: Vec<Expr>,
+    mut args: Vec<Expr>,
     parens: bool,
     span: Span,
     state: &mut Vec<SyntaxError>,
@@ -140,6 +140,12 @@ fn call(
     let builtin = Builtin::lookup(&function.text);
     if builtin.is_none() {
         state.push(unknown_function(&function));
+    }
+    if builtin != Some(Builtin::Encode) {
+        let place = format!("an argument of {}", function.text.to_ascii_uppercase());
+        for arg in &mut args {
+            super::format_spec::misplace(arg, &place, state);
+        }
     }
     Expr::new(
         ExprKind::Call {
@@ -180,13 +186,32 @@ fn unknown_function(function: &Name) -> SyntaxError {
     }
 }
 
+/// A format specifier (`/F8.2`): `/` and the word right after it. Accepted as a TYPE item
+/// and a function argument; [`call`] refuses it in any function but `$ENCODE`.
+pub(crate) fn format_item<'t, 'src: 't, I: TokenInput<'t, 'src>, E: Ext<'t, 'src, I>>()
+-> impl Parser<'t, I, Expr, E> + Clone {
+    let word = select! {
+        Token::Word(Word::Name(text)) = e => (text.to_string(), e.span()),
+        Token::Word(Word::Kw(keyword)) = e => (keyword.as_str().to_string(), e.span()),
+    };
+    just(Token::Slash)
+        .map_with(|_, e| e.span())
+        .then(word.or_not())
+        .map_with(
+            |(slash, word), e: &mut chumsky::input::MapExtra<'t, '_, I, E>| {
+                let span = e.span();
+                super::format_spec::format_node(slash, word, span, &mut e.state().0)
+            },
+        )
+}
+
 /// The expression parser.
 pub(crate) fn expr<'t, 'src: 't, I: TokenInput<'t, 'src>, E: Ext<'t, 'src, I>>()
 -> impl Parser<'t, I, Expr, E> + Clone {
     recursive(|expr| {
         let comma = just(Token::Comma);
         let args = E::label(
-            expr.clone()
+            choice((format_item(), expr.clone()))
                 .separated_by(comma)
                 .collect::<Vec<Expr>>()
                 .delimited_by(just(Token::LParen), just(Token::RParen)),

@@ -5,7 +5,7 @@ use chumsky::prelude::*;
 
 use chumsky::extra::ParserExtra;
 
-use super::expr::{Ext, FastExtra, RichExtra, expr, kw, name, soft};
+use super::expr::{Ext, FastExtra, RichExtra, expr, format_item, kw, name, soft};
 use crate::ast::{DeclType, Declarator, Expr, Modifier, Name, Span};
 use crate::lexer::{Kw, Token};
 
@@ -107,9 +107,21 @@ macro_rules! build_set {
             soft("IPS").map(|span| (Modifier::Ips, span)),
             soft("MONITOR").map(|span| (Modifier::Monitor, span)),
         ));
+        // Statement operands may be format specifiers (TYPE items); `simple` refuses them in
+        // every other statement.
+        let item_list = choice((format_item(), expr.clone()))
+            .or_not()
+            .separated_by(comma)
+            .collect::<Vec<Option<Expr>>>()
+            .map(|list| {
+                if list.len() == 1 && list[0].is_none() {
+                    Vec::new()
+                } else {
+                    list
+                }
+            });
         let until = kw(Kw::Until).map_with(|_, e| e.span()).then(expr.clone());
-        let operands = optional_list
-            .clone()
+        let operands = item_list
             .then(modifier.repeated().collect::<Vec<_>>())
             .then(until.or_not())
             .then_ignore(end())

@@ -27,6 +27,7 @@ mod codes;
 mod data;
 mod error;
 mod expr;
+mod format_spec;
 mod line;
 mod module;
 mod recovery;

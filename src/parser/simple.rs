@@ -11,10 +11,16 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
     pub(super) fn simple(&mut self, keyword: Kw, operands: Operands) -> StmtKind {
         use StmtKind as S;
         let Operands {
-            args,
+            mut args,
             modifiers,
             until,
         } = operands;
+        if keyword != Kw::Type {
+            let place = format!("an operand of {keyword}");
+            for arg in args.iter_mut().flatten() {
+                super::format_spec::misplace(arg, &place, self.errors);
+            }
+        }
         let motion = matches!(
             keyword,
             Kw::Move

@@ -46,6 +46,16 @@ pub fn expr(e: &Expr) -> String {
         }
         ExprKind::Paren(inner) => format!("(paren {})", expr(inner)),
         ExprKind::Error => "<error>".to_string(),
+        ExprKind::Format(format) => {
+            let mut text = format!("/{}", format.kind.letter());
+            if let Some(width) = format.width {
+                text.push_str(&width.to_string());
+            }
+            if let Some(decimals) = format.decimals {
+                text.push_str(&format!(".{decimals}"));
+            }
+            text
+        }
     }
 }
 

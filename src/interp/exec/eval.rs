@@ -8,7 +8,8 @@ use crate::geometry::Pose;
 use crate::interp::engine::Engine;
 use crate::interp::error::ValueError;
 use crate::interp::functions::{
-    FunctionKind, MachineState, SpeedSetting, call_machine, call_pure, lookup,
+    EncodeItem, FormatSpec, FunctionKind, MachineState, SpeedSetting, call_machine, call_pure,
+    lookup,
 };
 use crate::interp::ops::{self, BinaryOp, UnaryOp};
 use crate::interp::runtime_error::RuntimeError;
@@ -216,6 +217,12 @@ impl Engine {
                 if info.kind == FunctionKind::Special {
                     return self.defined(args, expr);
                 }
+                if info.name == "$ENCODE" {
+                    let items = self.encode_items(args)?;
+                    return crate::interp::functions::encode(&items)
+                        .map(Value::Str)
+                        .map_err(|e| place(e, expr));
+                }
                 let mut values = Vec::with_capacity(args.len());
                 for arg in args {
                     values.push(self.eval(arg)?);
@@ -237,7 +244,30 @@ impl Engine {
                 },
                 expr.span,
             )),
+            // The parser accepts a format only as a TYPE item or a $ENCODE argument, which
+            // are read by `encode_items`.
+            ExprKind::Format(_) => Err(RuntimeError::new(
+                ValueError::UnknownFunction {
+                    name: "(a format specifier outside TYPE and $ENCODE)".into(),
+                },
+                expr.span,
+            )),
         }
+    }
+
+    /// The items of TYPE or `$ENCODE`: format specifiers as they are, the rest evaluated.
+    pub(crate) fn encode_items<'a>(
+        &mut self,
+        items: impl IntoIterator<Item = &'a Expr>,
+    ) -> Result<Vec<EncodeItem>, RuntimeError> {
+        let mut out = Vec::new();
+        for item in items {
+            out.push(match &item.kind {
+                ExprKind::Format(format) => EncodeItem::Format(format_spec(*format)),
+                _ => EncodeItem::Value(self.eval(item)?),
+            });
+        }
+        Ok(out)
     }
 
     /// Evaluates array indices to reals.
@@ -307,5 +337,27 @@ impl Engine {
             }
         };
         Ok(Value::from_bool(answer))
+    }
+}
+
+/// The value layer's form of a format specifier: widths default to "as wide as needed",
+/// decimals to 0, counts to 1.
+pub(crate) fn format_spec(format: crate::ast::Format) -> FormatSpec {
+    use crate::ast::FormatKind as K;
+    let width = format.width.unwrap_or(0) as usize;
+    let decimals = format.decimals.unwrap_or(0) as usize;
+    let count = format.width.unwrap_or(1) as usize;
+    match format.kind {
+        K::Default => FormatSpec::Default,
+        K::Fixed => FormatSpec::Fixed { width, decimals },
+        K::Exponent => FormatSpec::Exponent { width, decimals },
+        K::General => FormatSpec::General { width, decimals },
+        K::Integer => FormatSpec::Integer { width },
+        K::Hex => FormatSpec::Hex { width },
+        K::Octal => FormatSpec::Octal { width },
+        K::Spaces => FormatSpec::Spaces(count),
+        K::NewLines => FormatSpec::NewLines(count),
+        K::NoNewLine => FormatSpec::NoNewLine,
+        K::Bell => FormatSpec::Bell(count),
     }
 }

@@ -37,6 +37,30 @@ fn bad_operand(what: impl Into<String>, help: impl Into<String>) -> RuntimeError
 }
 
 impl Engine {
+    /// The text of a TYPE statement and whether a line break ends it (not after `/N`).
+    /// Numbers print in the default form until a format specifier; the text of
+    /// transformations and precision points is their usual display.
+    fn type_text(&mut self, items: &[Option<Expr>]) -> Result<(String, bool), RuntimeError> {
+        use crate::interp::functions::{EncodeItem, FormatSpec, format_number};
+        let mut text = String::new();
+        let mut newline = true;
+        let mut format = FormatSpec::Default;
+        for item in items.iter().flatten() {
+            for piece in self.encode_items([item])? {
+                match piece {
+                    EncodeItem::Format(FormatSpec::Spaces(n)) => text.push_str(&" ".repeat(n)),
+                    EncodeItem::Format(FormatSpec::NewLines(n)) => text.push_str(&"\n".repeat(n)),
+                    EncodeItem::Format(FormatSpec::NoNewLine) => newline = false,
+                    EncodeItem::Format(FormatSpec::Bell(_)) => {}
+                    EncodeItem::Format(spec) => format = spec,
+                    EncodeItem::Value(Value::Real(x)) => text.push_str(&format_number(x, format)),
+                    EncodeItem::Value(value) => text.push_str(&value.to_string()),
+                }
+            }
+        }
+        Ok((text, newline))
+    }
+
     pub(crate) fn execute(
         &mut self,
         instr: &Instr,
@@ -402,17 +426,35 @@ impl Engine {
             } => self.call(name, args, line),
             StmtKind::Return => Ok(Flow::Return),
             StmtKind::Type { items } => {
-                let mut text = String::new();
-                for item in items.iter().flatten() {
-                    let value = self.eval(item)?;
-                    text.push_str(&value.to_string());
+                let (text, newline) = self.type_text(items)?;
+                self.controller
+                    .record(line, EventKind::Type { text: text.clone() });
+                // Text after a `/N` waits for the rest of its line (the next TYPE, a PROMPT,
+                // or the end of the run); a `/C` line break inside ends a host line.
+                let mut all = std::mem::take(&mut self.type_pending);
+                all.push_str(&text);
+                let complete = if newline {
+                    all.as_str()
+                } else {
+                    match all.rfind('\n') {
+                        Some(at) => {
+                            self.type_pending = all[at + 1..].to_string();
+                            &all[..at]
+                        }
+                        None => {
+                            self.type_pending = all;
+                            return Ok(Flow::Next);
+                        }
+                    }
+                };
+                for piece in complete.split('\n') {
+                    host.type_line(piece);
                 }
-                host.type_line(&text);
-                self.controller.record(line, EventKind::Type { text });
                 Ok(Flow::Next)
             }
             StmtKind::Prompt { text, target } => {
-                let shown = self.eval(text)?.to_string();
+                // The question follows what a `TYPE /N, ...` left on the line.
+                let shown = std::mem::take(&mut self.type_pending) + &self.eval(text)?.to_string();
                 let answer = host
                     .prompt(&shown)
                     .ok_or_else(|| RuntimeError::new(RuntimeErrorKind::NoInput, stmt.span))?;

@@ -16,7 +16,7 @@ pub mod string;
 pub use location::decompose;
 pub use machine::{MachineState, SpeedSetting, call_machine, defined};
 pub use math::{RandomSource, SplitMix64};
-pub use string::{EncodeItem, FormatSpec, encode, parse_format_spec};
+pub use string::{EncodeItem, FormatSpec, encode, format_number, parse_format_spec};
 
 use crate::interp::error::ValueError;
 use crate::interp::value::{Value, ValueType};

@@ -17,11 +17,12 @@
 //! | `/Hw` | rounded to a whole number, hexadecimal (upper case) |
 //! | `/Ow` | rounded to a whole number, octal |
 //!
-//! and these insert text: `/Xn` n spaces, `/Cn` n line breaks (`\n`); `/S` (no line break at
-//! the end of a TYPE line) inserts nothing and is only meaningful to TYPE. A missing width means
-//! "as wide as needed", a missing count 1. A number too wide for its field fills the field with
-//! `*`, as Fortran-style formatters do. This is the V+ TYPE/$ENCODE set as known from the
-//! V+ Language Reference; it could not be checked against a copy of that manual here.
+//! and these insert text: `/Sn` (also `/Xn`) n spaces, `/Cn` n line breaks (`\n`); `/N` (no
+//! line break at the end of a TYPE line) and `/Bn` (the terminal bell, which a simulation does
+//! not ring) insert nothing. A missing width means "as wide as needed", a missing count 1. A
+//! number too wide for its field fills the field with `*`, as Fortran-style formatters do. This
+//! is the V+ TYPE/$ENCODE set as known from public V+ code and the project's brief; it could
+//! not be checked against a copy of the V+ manual here.
 
 use crate::interp::error::ValueError;
 use crate::interp::value::{Value, format_real};
@@ -67,12 +68,14 @@ pub enum FormatSpec {
         /// Field width.
         width: usize,
     },
-    /// `/Xn`: n spaces.
+    /// `/Sn` (also `/Xn`): n spaces.
     Spaces(usize),
     /// `/Cn`: n line breaks.
     NewLines(usize),
-    /// `/S`: no line break at the end of the TYPE output.
+    /// `/N`: no line break at the end of the TYPE output.
     NoNewLine,
+    /// `/Bn`: the bell, n times; prints nothing.
+    Bell(usize),
 }
 
 /// An item of `$ENCODE(...)` or `TYPE ...`: a value or a format specifier.
@@ -92,7 +95,7 @@ pub fn parse_format_spec(text: &str, argument: usize) -> Result<FormatSpec, Valu
             "$ENCODE",
             argument,
             format!("format {text:?} {why}"),
-            "formats are /D, /Fw.d, /Ew.d, /Gw.d, /Iw, /Hw, /Ow, /Xn, /Cn, /S",
+            "formats are /D, /Fw.d, /Ew.d, /Gw.d, /Iw, /Hw, /Ow, /Sn, /Cn, /N, /Bn",
         )
     };
     let body = text
@@ -129,7 +132,9 @@ pub fn parse_format_spec(text: &str, argument: usize) -> Result<FormatSpec, Valu
     };
     match letter {
         'D' if rest.is_empty() => Ok(FormatSpec::Default),
-        'S' if rest.is_empty() => Ok(FormatSpec::NoNewLine),
+        'N' if rest.is_empty() => Ok(FormatSpec::NoNewLine),
+        'B' => no_decimals(FormatSpec::Bell(number(w, 1)?)),
+        'S' => no_decimals(FormatSpec::Spaces(number(w, 1)?)),
         'F' => Ok(FormatSpec::Fixed { width, decimals }),
         'E' => Ok(FormatSpec::Exponent { width, decimals }),
         'G' => Ok(FormatSpec::General { width, decimals }),
@@ -151,7 +156,7 @@ pub fn encode(items: &[EncodeItem]) -> Result<String, ValueError> {
         match item {
             EncodeItem::Format(FormatSpec::Spaces(n)) => out.push_str(&" ".repeat(*n)),
             EncodeItem::Format(FormatSpec::NewLines(n)) => out.push_str(&"\n".repeat(*n)),
-            EncodeItem::Format(FormatSpec::NoNewLine) => {}
+            EncodeItem::Format(FormatSpec::NoNewLine | FormatSpec::Bell(_)) => {}
             EncodeItem::Format(spec) => format = *spec,
             EncodeItem::Value(Value::Str(s)) => out.push_str(s),
             EncodeItem::Value(Value::Real(x)) => out.push_str(&format_number(*x, format)),
@@ -185,7 +190,10 @@ pub fn format_number(x: f64, format: FormatSpec) -> String {
         FormatSpec::Integer { width } => pad(whole(x, 10), width),
         FormatSpec::Hex { width } => pad(whole(x, 16), width),
         FormatSpec::Octal { width } => pad(whole(x, 8), width),
-        FormatSpec::Spaces(_) | FormatSpec::NewLines(_) | FormatSpec::NoNewLine => format_real(x),
+        FormatSpec::Spaces(_)
+        | FormatSpec::NewLines(_)
+        | FormatSpec::NoNewLine
+        | FormatSpec::Bell(_) => format_real(x),
     }
 }
 
