@@ -369,3 +369,44 @@ fn a_higher_priority_reaction_interrupts_a_handler() {
     assert!(close(typed_at(&all, "high"), 0.152));
     assert!(close(typed_at(&all, "low done"), 0.4));
 }
+
+#[test]
+fn reacti_interrupts_a_guarded_motion_and_a_gripper_wait() {
+    // The guard (input 1002) never comes; REACTI on 1001 at 0.2 s brakes the arm. The guarded
+    // statement is abandoned, so TRIGGERED() stays false (its UNTIL did not fire).
+    let guarded = "\
+.PROGRAM main()
+    REACTI 1001, h
+    DRIVE 1, 90, 100 UNTIL SIG(1002)
+    TYPE \"triggered \", TRIGGERED()
+.END
+.PROGRAM h()
+    TYPE \"h\"
+.END
+";
+    let r = run(guarded, vec![input(0.2, 1001, true)]);
+    assert_eq!(r.host.lines, ["h", "triggered 0"]);
+    let all = events(&r.events);
+    let stop = of_kind(&all, "stop");
+    assert_eq!(stop.len(), 1);
+    assert_eq!(stop[0]["reason"], "reacti");
+    // Stopped near 12 degrees, as in the unguarded case above.
+    let trace = rows(&r.trace);
+    assert!((trace.last().unwrap()[1] - trace[0][1] - 12.0).abs() < 0.2);
+
+    // CLOSEI waits for the jaws (80 mm at 100 mm/s: 0.8 s); REACTI at 0.1 s ends the wait,
+    // the program goes on after CLOSEI while the jaws close on.
+    let gripper = "\
+.PROGRAM main()
+    REACTI 1001, h
+    CLOSEI
+    TYPE \"after\"
+.END
+.PROGRAM h()
+    TYPE \"h\"
+.END
+";
+    let r = run(gripper, vec![input(0.1, 1001, true)]);
+    let all = events(&r.events);
+    assert!(close(typed_at(&all, "after"), 0.1));
+}
