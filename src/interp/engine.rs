@@ -118,8 +118,9 @@ pub(crate) enum Wait {
     Motion,
     /// A guarded motion: stop when `condition` holds.
     Guard { condition: crate::ast::Expr },
-    /// DELAY: this many periods.
-    Delay { periods: u64 },
+    /// DELAY: until the controller has run `until_tick` control periods. An end time rather
+    /// than a count, so a DELAY a REACT handler interrupted ends when it would have.
+    Delay { until_tick: u64 },
     /// OPENI / CLOSEI / RELAXI: the jaws.
     Gripper,
     /// GRASP: the jaws, then the check.
@@ -144,6 +145,8 @@ pub(crate) struct Frame {
     pub called_from: Option<CallSite>,
     /// The priority to restore on RETURN (reactions).
     pub saved_priority: Option<i64>,
+    /// A REACT handler's frame: the wait its reaction interrupted, taken up again on RETURN.
+    pub resume_wait: Option<Wait>,
 }
 
 /// An armed REACT / REACTI.
@@ -189,6 +192,12 @@ pub struct Engine {
     steps: u64,
     /// The call stack of a run that failed, kept for the monitor's RETRY and PROCEED.
     failed_frames: Vec<Frame>,
+    /// While [`Engine::execute_statement_now`] runs: the depth of the call stack below the
+    /// immediate statement's frame. An error above it ends the statement only, never the
+    /// (paused) program underneath.
+    immediate_base: Option<usize>,
+    /// TYPE text after a `/N`, waiting for the rest of its line.
+    pub(crate) type_pending: String,
 }
 
 impl Engine {
@@ -241,6 +250,8 @@ impl Engine {
             triggered: false,
             steps: 0,
             failed_frames: Vec::new(),
+            immediate_base: None,
+            type_pending: String::new(),
         }
     }
 
@@ -356,8 +367,10 @@ impl Engine {
             vars,
             called_from: None,
             saved_priority: None,
+            resume_wait: None,
         });
         self.wait = None;
+        self.priority = 0;
         self.state = RunState::Running;
         // `SPEED 100 ALWAYS` is assumed at each program start (spec section 3); the monitor
         // speed is the caller's and stays.
@@ -472,15 +485,24 @@ impl Engine {
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
                     self.tick(instr.line);
-                    return StepOutcome::Waiting { line: instr.line };
+                    return self.after_waiting_period(instr);
                 }
                 self.execute(instr, &program, host)
             }
         };
-        match result {
+        let outcome = match result {
             Ok(flow) => self.apply(flow, instr),
             Err(err) => self.handle_error(err, instr),
+        };
+        // A run that stops shows the text a `TYPE /N` left on its line.
+        if !matches!(
+            outcome,
+            StepOutcome::Ran { .. } | StepOutcome::Waiting { .. }
+        ) && !self.type_pending.is_empty()
+        {
+            host.type_line(&std::mem::take(&mut self.type_pending));
         }
+        outcome
     }
 
     /// Runs one statement at once, as the monitor's `DO`: to completion, waiting for its
@@ -540,9 +562,11 @@ impl Engine {
             for_state: Vec::new(),
             called_from: None,
             saved_priority: None,
+            resume_wait: None,
         });
         let mut result = Ok(());
         let mut steps_left = IMMEDIATE_STEP_BUDGET;
+        let outer_base = self.immediate_base.replace(depth);
         while self.frames.len() > depth {
             // A statement that never ends (WAIT on a condition that never holds, CALL of an
             // endless program) must not hang the monitor.
@@ -565,20 +589,22 @@ impl Engine {
             }
             match self.step(host) {
                 StepOutcome::Error(err) => {
+                    // `handle_error` has already dropped the immediate frames (only those).
                     result = Err(*err);
-                    self.frames.truncate(depth);
                     break;
                 }
                 StepOutcome::Finished(_) | StepOutcome::Paused { .. } => break,
                 _ => {}
             }
         }
+        self.immediate_base = outer_base;
+        if !self.type_pending.is_empty() {
+            host.type_line(&std::mem::take(&mut self.type_pending));
+        }
         self.wait = saved_wait;
-        self.state = match (&result, saved_state) {
-            (Ok(()), state) => state,
-            (Err(_), RunState::Running | RunState::Paused) if depth > 0 => RunState::Paused,
-            (Err(_), state) => state,
-        };
+        // Success or failure, the program underneath is as it was: paused stays paused (and
+        // resumable), running goes on running.
+        self.state = saved_state;
         result
     }
 
@@ -656,10 +682,10 @@ impl Engine {
         match flow {
             Flow::Next => frame.pc += 1,
             Flow::Jump(pc) => frame.pc = pc,
-            Flow::Stay => return StepOutcome::Waiting { line },
+            Flow::Stay => return self.after_waiting_period(instr),
             Flow::Wait(wait) => {
                 self.wait = Some(wait);
-                return StepOutcome::Waiting { line };
+                return self.after_waiting_period(instr);
             }
             Flow::Call(callee) => {
                 frame.pc += 1;
@@ -679,6 +705,9 @@ impl Engine {
                 let done = self.frames.pop().expect("frame");
                 if let Some(priority) = done.saved_priority {
                     self.priority = priority;
+                }
+                if let Some(wait) = done.resume_wait {
+                    self.wait = Some(wait);
                 }
                 if self.frames.is_empty() {
                     self.state = RunState::Finished(Finish::End);
@@ -701,10 +730,23 @@ impl Engine {
                 return StepOutcome::Finished(Finish::Halt);
             }
         }
-        if let Err(err) = self.check_reactions() {
+        // Between statements; the top frame may still be in a wait a REACT handler's RETURN
+        // has just given back.
+        let waiting = self.wait.is_some();
+        if let Err(err) = self.check_reactions(waiting) {
             return self.handle_error(err, instr);
         }
         StepOutcome::Ran { line }
+    }
+
+    /// After a control period in which the statement `instr` waits: reactions are tested every
+    /// period, so a REACT or REACTI can interrupt the wait.
+    fn after_waiting_period(&mut self, instr: &Instr) -> StepOutcome {
+        match self.check_reactions(true) {
+            Ok(true) => StepOutcome::Ran { line: instr.line },
+            Ok(false) => StepOutcome::Waiting { line: instr.line },
+            Err(err) => self.handle_error(err, instr),
+        }
     }
 
     /// The call chain of the current frame, outermost first.
@@ -753,6 +795,27 @@ impl Engine {
 
     fn handle_error(&mut self, err: RuntimeError, instr: &Instr) -> StepOutcome {
         let err = self.locate(err);
+        if let Some(depth) = self.immediate_base
+            && self.frames.len() > depth
+        {
+            // An immediate statement (or a program it called) failed: the arm brakes, the
+            // statement's frames go; the program underneath, if any, stays as it was (paused),
+            // and no REACTE trap runs: the monitor reports the error.
+            self.controller.abort_motion("error", err.line);
+            while self.controller.is_moving() {
+                self.controller.tick(err.line);
+            }
+            self.controller.record(
+                err.line,
+                EventKind::Error {
+                    code: err.code_str(),
+                    message: err.message(),
+                },
+            );
+            self.frames.truncate(depth);
+            self.wait = None;
+            return StepOutcome::Error(Box::new(err));
+        }
         if let Some(trap) = self.error_trap.take()
             && let Some(program) = self.programs.get(&trap).cloned()
         {
@@ -782,6 +845,7 @@ impl Engine {
                 vars: HashMap::new(),
                 called_from,
                 saved_priority: Some(self.priority),
+                resume_wait: None,
             });
             return StepOutcome::Ran { line: instr.line };
         }
