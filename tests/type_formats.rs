@@ -17,8 +17,8 @@ fn check(body: &str, expected: &str) {
 #[test]
 fn format_items_parse_where_an_operand_starts() {
     check("TYPE /F8.2, x", "(TYPE /F8.2 x)");
-    check("TYPE \"a\", /c, /n", "(TYPE \"a\" /C /N)");
-    check("TYPE /e.3, 1, /I5, /x2, /B", "(TYPE /E.3 1 /I5 /S2 /B)");
+    check("TYPE \"a\", /c, /n, /s", "(TYPE \"a\" /C /S /S)");
+    check("TYPE /e.3, 1, /I5, /x2, /B", "(TYPE /E.3 1 /I5 /X2 /B)");
     // After an operand, `/` divides.
     check("TYPE x / 2, a/b", "(TYPE (/ x 2) (/ a b))");
     check(
@@ -56,10 +56,10 @@ fn formatting_is_canonical_and_round_trips() {
     let formatted = format_module(source).unwrap();
     assert_eq!(
         formatted,
-        ".PROGRAM t()\n    TYPE /F8.2, x, /C2, /N\n    $s = $ENCODE(/I4, n, /S3, \"|\")\n.END\n"
+        ".PROGRAM t()\n    TYPE /F8.2, x, /C2, /S\n    $s = $ENCODE(/I4, n, /X3, \"|\")\n.END\n"
     );
     assert_eq!(format_module(&formatted).unwrap(), formatted);
     let before = common::program_body("type /f8.2,x,/c2 , /n").0;
-    let after = common::program_body("TYPE /F8.2, x, /C2, /N").0;
+    let after = common::program_body("TYPE /F8.2, x, /C2, /S").0;
     assert_eq!(before, after);
 }

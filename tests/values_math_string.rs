@@ -288,13 +288,15 @@ fn format_spec_parsing() {
         parse_format_spec("/C3", 0).unwrap(),
         FormatSpec::NewLines(3)
     );
-    // `/S` is spaces (`/S` alone: one), `/N` the TYPE line without its line break, `/B` the
-    // bell.
-    assert_eq!(parse_format_spec("/S", 0).unwrap(), FormatSpec::Spaces(1));
-    assert_eq!(parse_format_spec("/s4", 0).unwrap(), FormatSpec::Spaces(4));
+    // `/X` is spaces (`/X` alone: one), `/S` (V+'s "suppress", also `/N`) the TYPE line
+    // without its line break, `/B` the bell.
+    assert_eq!(parse_format_spec("/x4", 0).unwrap(), FormatSpec::Spaces(4));
+    assert_eq!(parse_format_spec("/S", 0).unwrap(), FormatSpec::NoNewLine);
     assert_eq!(parse_format_spec("/N", 0).unwrap(), FormatSpec::NoNewLine);
     assert_eq!(parse_format_spec("/B2", 0).unwrap(), FormatSpec::Bell(2));
-    for bad in ["/Q", "F6", "/D3", "/I4.2", "/", "/Fx", "/N2", "/S1.5"] {
+    for bad in [
+        "/Q", "F6", "/D3", "/I4.2", "/", "/Fx", "/N2", "/S4", "/X1.5",
+    ] {
         let e = parse_format_spec(bad, 4).unwrap_err();
         assert_eq!(e.code_str(), "rpl::runtime::bad_argument", "{bad}");
         assert_eq!(e.argument(), Some(4));

@@ -108,11 +108,11 @@ pub enum FormatKind {
     Hex,
     /// `/Ow`: a whole number in octal.
     Octal,
-    /// `/Sn` (also `/Xn`): n spaces.
+    /// `/Xn`: n spaces.
     Spaces,
     /// `/Cn`: n line breaks.
     NewLines,
-    /// `/N`: no line break at the end of the TYPE output.
+    /// `/S` (also `/N`): suppress the line break at the end of the TYPE output (V+).
     NoNewLine,
     /// `/Bn`: the terminal bell, n times (nothing visible).
     Bell,
@@ -129,9 +129,9 @@ impl FormatKind {
             FormatKind::Integer => 'I',
             FormatKind::Hex => 'H',
             FormatKind::Octal => 'O',
-            FormatKind::Spaces => 'S',
+            FormatKind::Spaces => 'X',
             FormatKind::NewLines => 'C',
-            FormatKind::NoNewLine => 'N',
+            FormatKind::NoNewLine => 'S',
             FormatKind::Bell => 'B',
         }
     }

@@ -200,7 +200,7 @@ pub const STATEMENTS: &[(&str, &str, &str)] = &[
     (
         "TYPE",
         "TYPE items",
-        "print text and values; formats /Fw.d /Ew.d /Gw.d /Iw /Hw /Ow /D, /Sn spaces, /Cn lines, /N no line break",
+        "print text and values; formats /Fw.d /Ew.d /Gw.d /Iw /Hw /Ow /D, /Xn spaces, /Cn lines, /S no line break",
     ),
     (
         "PROMPT",

@@ -6,7 +6,7 @@ use crate::ast::{Expr, ExprKind, Format, FormatKind, Span};
 
 /// The help line of every format diagnostic.
 pub(crate) const FORMAT_HELP: &str = "formats are /D, /Fw.d, /Ew.d, /Gw.d, /Iw, /Hw, /Ow \
-     (numbers after them), /Sn (spaces), /Cn (line breaks), /N (no line break at the end), /Bn (bell)";
+     (numbers after them), /Xn (spaces), /Cn (line breaks), /S (no line break at the end), /Bn (bell)";
 
 /// Largest width, count or number of decimals.
 pub(crate) const MAX_FORMAT_NUMBER: u32 = 1000;
@@ -26,9 +26,9 @@ pub(crate) fn parse_format(body: &str) -> Result<Format, String> {
         'I' => FormatKind::Integer,
         'H' => FormatKind::Hex,
         'O' => FormatKind::Octal,
-        'S' | 'X' => FormatKind::Spaces,
+        'X' => FormatKind::Spaces,
         'C' => FormatKind::NewLines,
-        'N' => FormatKind::NoNewLine,
+        'S' | 'N' => FormatKind::NoNewLine,
         'B' => FormatKind::Bell,
         _ => return Err(format!("unknown format `/{body}`")),
     };
@@ -146,6 +146,7 @@ mod tests {
         assert_eq!(ok("C").width, None);
         assert_eq!(ok("X3").kind, FormatKind::Spaces);
         assert_eq!(ok("n").kind, FormatKind::NoNewLine);
+        assert_eq!(ok("s").kind, FormatKind::NoNewLine);
         assert_eq!(ok("B2").kind, FormatKind::Bell);
     }
 

@@ -17,8 +17,8 @@
 //! | `/Hw` | rounded to a whole number, hexadecimal (upper case) |
 //! | `/Ow` | rounded to a whole number, octal |
 //!
-//! and these insert text: `/Sn` (also `/Xn`) n spaces, `/Cn` n line breaks (`\n`); `/N` (no
-//! line break at the end of a TYPE line) and `/Bn` (the terminal bell, which a simulation does
+//! and these insert text: `/Xn` n spaces, `/Cn` n line breaks (`\n`); `/S` (V+'s "suppress":
+//! no line break at the end of a TYPE line; `/N` is read as the same) and `/Bn` (the terminal bell, which a simulation does
 //! not ring) insert nothing. A missing width means "as wide as needed", a missing count 1. A
 //! number too wide for its field fills the field with `*`, as Fortran-style formatters do. This
 //! is the V+ TYPE/$ENCODE set as known from public V+ code and the project's brief; it could
@@ -68,11 +68,11 @@ pub enum FormatSpec {
         /// Field width.
         width: usize,
     },
-    /// `/Sn` (also `/Xn`): n spaces.
+    /// `/Xn`: n spaces.
     Spaces(usize),
     /// `/Cn`: n line breaks.
     NewLines(usize),
-    /// `/N`: no line break at the end of the TYPE output.
+    /// `/S` (also `/N`): no line break at the end of the TYPE output.
     NoNewLine,
     /// `/Bn`: the bell, n times; prints nothing.
     Bell(usize),
@@ -95,7 +95,7 @@ pub fn parse_format_spec(text: &str, argument: usize) -> Result<FormatSpec, Valu
             "$ENCODE",
             argument,
             format!("format {text:?} {why}"),
-            "formats are /D, /Fw.d, /Ew.d, /Gw.d, /Iw, /Hw, /Ow, /Sn, /Cn, /N, /Bn",
+            "formats are /D, /Fw.d, /Ew.d, /Gw.d, /Iw, /Hw, /Ow, /Xn, /Cn, /S, /Bn",
         )
     };
     let body = text
@@ -132,9 +132,8 @@ pub fn parse_format_spec(text: &str, argument: usize) -> Result<FormatSpec, Valu
     };
     match letter {
         'D' if rest.is_empty() => Ok(FormatSpec::Default),
-        'N' if rest.is_empty() => Ok(FormatSpec::NoNewLine),
+        'S' | 'N' if rest.is_empty() => Ok(FormatSpec::NoNewLine),
         'B' => no_decimals(FormatSpec::Bell(number(w, 1)?)),
-        'S' => no_decimals(FormatSpec::Spaces(number(w, 1)?)),
         'F' => Ok(FormatSpec::Fixed { width, decimals }),
         'E' => Ok(FormatSpec::Exponent { width, decimals }),
         'G' => Ok(FormatSpec::General { width, decimals }),
