@@ -1,5 +1,6 @@
-//! `rpl plot T.csv -o OUT.svg|png [--compare GOLDEN.csv] [--events E.jsonl] [--robot R]`: joint
-//! and tool-path plots of a trace. The events of the run are read from `--events`, else from a
+//! `rpl plot T.csv -o OUT.svg|png [--compare GOLDEN.csv] [--events E.jsonl] [--robot R]
+//! [--cell C]`: joint and tool-path plots of a trace, with the cell `C` drawn in the tool-path
+//! views when given (a trace does not record its cell, so none is drawn by default). The events of the run are read from `--events`, else from a
 //! sibling `T.events.jsonl` or `T.jsonl` when one exists (so `NAME.golden.csv` finds
 //! `NAME.golden.jsonl`). Exit status 0 when the picture is written, 2 for a bad input file or
 //! usage, 1 when writing fails.
@@ -8,6 +9,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::{Status, eprint_diagnostic};
+use crate::cell::load_cell;
 use crate::golden::Trace;
 use crate::plot::{DEFAULT_SIZE, Format, Plot, PlotData, PlotError};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
@@ -28,6 +30,10 @@ pub struct Args {
     /// The robot whose limits are drawn: a built-in robot's name or a robot file
     #[arg(long, default_value = DEFAULT_ROBOT)]
     pub robot: String,
+    /// The cell to draw in the tool-path views, at its initial poses: a built-in cell's name or
+    /// a cell file (default: none; the trace does not say which cell it ran in)
+    #[arg(long)]
+    pub cell: Option<String>,
     /// Picture width, pixels
     #[arg(long, default_value_t = DEFAULT_SIZE.0)]
     pub width: u32,
@@ -92,9 +98,19 @@ fn plot(args: Args) -> Result<(), Status> {
         eprint_diagnostic(&err);
         Status::BadInput
     })?;
+    let cell = match &args.cell {
+        Some(spec) => Some(load_cell(spec).map_err(|err| {
+            eprint_diagnostic(&err);
+            Status::BadInput
+        })?),
+        None => None,
+    };
     let events = args.events.clone().or_else(|| sibling_events(&args.trace));
     let data = load_data(&args.trace, events.as_deref())?;
     let mut plot = Plot::new(&args.trace.display().to_string(), data, &robot).map_err(bad)?;
+    if let Some(cell) = cell {
+        plot = plot.with_cell(cell);
+    }
     if let Some(compare) = &args.compare {
         let other = load_data(compare, sibling_events(compare).as_deref())?;
         plot = plot

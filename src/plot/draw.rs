@@ -1,10 +1,14 @@
 //! Drawing the panels with plotters, on any backend: joint positions, velocities and
 //! accelerations over time (limits dashed), the tool path from the top (XY) and the side (XZ),
-//! events marked; a second trace (the golden one) drawn wide and faint underneath.
+//! events marked; a second trace (the golden one) drawn wide and faint underneath; the cell's
+//! table, obstacles (grey, dashed) and boxes (in their colours) under the tool path.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::cell::{Outline, OutlineKind, cell_outlines};
 use super::data::{Marker, PlotData};
 use super::{JointLimits, Plot};
 
@@ -224,6 +228,9 @@ type TimeChart<'a, DB> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
+/// A tool-path view: world mm against world mm.
+type PathChart<'a, DB> = TimeChart<'a, DB>;
+
 fn mark_events_in_time<DB: DrawingBackend>(
     chart: &mut TimeChart<'_, DB>,
     events: &[Marker],
@@ -262,7 +269,22 @@ fn path_panel<DB: DrawingBackend>(
     let project = |p: &[f64; 3]| (p[axes[0]], p[axes[1]]);
     let data = &plot.data;
     let others = plot.compare.iter().flat_map(|c| c.tool.iter());
-    let all: Vec<(f64, f64)> = data.tool.iter().chain(others).map(project).collect();
+    let outlines = plot
+        .cell
+        .as_ref()
+        .map(|cell| cell_outlines(cell, axes))
+        .unwrap_or_default();
+    // The view spans the path and the whole cell, so that no object is cut off.
+    let corners = outlines
+        .iter()
+        .flat_map(|o| o.points.iter().map(|p| (p[0], p[1])));
+    let all: Vec<(f64, f64)> = data
+        .tool
+        .iter()
+        .chain(others)
+        .map(project)
+        .chain(corners)
+        .collect();
     let x_range = padded_range(all.iter().map(|p| p.0));
     let y_range = padded_range(all.iter().map(|p| p.1));
     let mut chart = ChartBuilder::on(area)
@@ -280,6 +302,7 @@ fn path_panel<DB: DrawingBackend>(
         .label_style((FONT, 12))
         .draw()
         .map_err(err)?;
+    draw_outlines(&mut chart, &outlines)?;
     if let Some(compare) = &plot.compare {
         chart
             .draw_series(LineSeries::new(
@@ -311,6 +334,86 @@ fn path_panel<DB: DrawingBackend>(
                 5,
                 event_colour(&event.kind).stroke_width(2),
             )))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Draws the cell's outlines (table, then obstacles grey and dashed, then boxes in their
+/// colours, faintly filled) and labels each obstacle and box with its name above its
+/// outline's upper-left corner; objects whose corners coincide in the view (a stack seen from
+/// the top) share one label, `A, B`.
+fn draw_outlines<DB: DrawingBackend>(
+    chart: &mut PathChart<'_, DB>,
+    outlines: &[Outline],
+) -> DrawResult {
+    let mut labels: Vec<((f64, f64), String)> = Vec::new();
+    for outline in outlines {
+        let [r, g, b] = outline.rgb;
+        let rgb = RGBColor(r, g, b);
+        let points: Vec<(f64, f64)> = outline.points.iter().map(|p| (p[0], p[1])).collect();
+        let mut closed = points.clone();
+        closed.extend(points.first().copied());
+        match outline.kind {
+            OutlineKind::Table => {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        closed,
+                        rgb.stroke_width(1),
+                    )))
+                    .map_err(err)?;
+                continue;
+            }
+            OutlineKind::Obstacle => {
+                chart
+                    .draw_series(std::iter::once(Polygon::new(
+                        points,
+                        rgb.mix(0.12).filled(),
+                    )))
+                    .map_err(err)?;
+                chart
+                    .draw_series(DashedLineSeries::new(closed, 6, 4, rgb.stroke_width(2)))
+                    .map_err(err)?;
+            }
+            OutlineKind::Box => {
+                chart
+                    .draw_series(std::iter::once(Polygon::new(points, rgb.mix(0.2).filled())))
+                    .map_err(err)?;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        closed,
+                        rgb.stroke_width(2),
+                    )))
+                    .map_err(err)?;
+            }
+        }
+        let left = outline
+            .points
+            .iter()
+            .map(|p| p[0])
+            .fold(f64::INFINITY, f64::min);
+        let top = outline
+            .points
+            .iter()
+            .map(|p| p[1])
+            .fold(f64::NEG_INFINITY, f64::max);
+        match labels
+            .iter_mut()
+            .find(|(at, _)| (at.0 - left).abs() < 1e-6 && (at.1 - top).abs() < 1e-6)
+        {
+            Some((_, text)) => {
+                text.push_str(", ");
+                text.push_str(&outline.name);
+            }
+            None => labels.push(((left, top), outline.name.clone())),
+        }
+    }
+    let style = TextStyle::from((FONT, 11).into_font())
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Bottom));
+    for (at, text) in labels {
+        chart
+            .draw_series(std::iter::once(Text::new(text, at, style.clone())))
             .map_err(err)?;
     }
     Ok(())

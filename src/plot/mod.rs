@@ -1,9 +1,11 @@
 //! Plots of a trace (`rpl plot`, issue 8): joint positions, velocities and accelerations over
 //! time with the robot's limits dashed, the tool path from the top (XY) and the side (XZ), the
 //! run's events marked, and optionally a second trace (a golden one) overlaid to show a
-//! regression. SVG or PNG through plotters; text is drawn with DejaVu Sans embedded in the binary
+//! regression, and optionally the cell's table, boxes and obstacles in the tool-path views. SVG
+//! or PNG through plotters; text is drawn with DejaVu Sans embedded in the binary
 //! (`assets/fonts/`), so a machine without fonts renders the same picture.
 
+mod cell;
 mod data;
 mod draw;
 
@@ -12,8 +14,10 @@ use std::sync::Once;
 
 use plotters::prelude::*;
 
+pub use cell::{OBSTACLE_RGB, Outline, OutlineKind, TABLE_RGB, cell_outlines};
 pub use data::{Marker, PlotData, first_derivative, second_derivative};
 
+use crate::cell::Cell;
 use crate::robot::Robot;
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/fonts/DejaVuSans.LICENSE`).
@@ -115,6 +119,8 @@ pub struct Plot {
     pub compare_title: String,
     /// Per joint, its limits (may be empty: no limit lines).
     pub limits: Vec<JointLimits>,
+    /// The cell drawn in the tool-path views, at its initial poses (`None`: no cell drawn).
+    pub cell: Option<Cell>,
 }
 
 impl Plot {
@@ -142,6 +148,7 @@ impl Plot {
             compare: None,
             compare_title: String::new(),
             limits,
+            cell: None,
         })
     }
 
@@ -156,6 +163,13 @@ impl Plot {
         self.compare = Some(other);
         self.compare_title = title.to_string();
         Ok(self)
+    }
+
+    /// Draws `cell` (its table, boxes and obstacles where the cell file puts them) in the
+    /// tool-path views.
+    pub fn with_cell(mut self, cell: Cell) -> Plot {
+        self.cell = Some(cell);
+        self
     }
 
     /// The figure as an SVG document.
