@@ -165,11 +165,12 @@ mod tests {
         assert_eq!(hull, [[1.0, 5.0], [3.0, 5.0]]);
     }
 
+    /// Corners are rounded to a nanometre: equal within half of one.
     fn assert_points(actual: &[[f64; 2]], expected: &[[f64; 2]]) {
         assert_eq!(actual.len(), expected.len(), "{actual:?}");
         for (a, e) in actual.iter().zip(expected) {
             assert!(
-                (a[0] - e[0]).abs() < 1e-9 && (a[1] - e[1]).abs() < 1e-9,
+                (a[0] - e[0]).abs() <= 5e-7 && (a[1] - e[1]).abs() <= 5e-7,
                 "{actual:?} != {expected:?}"
             );
         }
