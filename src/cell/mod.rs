@@ -7,6 +7,11 @@
 //!
 //! Units: mm, degrees (in files), kg, N, s. Poses are world poses of a box's centre.
 
+pub mod contact;
+pub mod sensors;
+pub mod world;
+pub mod world_tower;
+
 use crate::geometry::Pose;
 
 /// A cell: everything around the arm.
