@@ -77,12 +77,12 @@ fn example_programs_match_their_golden_traces() {
 fn golden_traces_hold_what_the_programs_say() {
     // Independent checks of the blessed files, so a wrong bless cannot pass unnoticed.
     let read = |file: &str| std::fs::read_to_string(programs_dir().join(file)).unwrap();
-    // square: the sides are straight lines at z = 300 and the last sample is the first corner.
+    // square: the sides are straight lines at z = 400 and the last sample is the first corner.
     // Columns: t, j1..j6, x, y, z, yaw, pitch, roll, hand, line.
     let square = rows(&read("square.golden.csv"));
     let last = square.last().unwrap();
     assert!((last[7] - 450.0).abs() < 1e-6 && (last[8] + 250.0).abs() < 1e-6);
-    assert!((last[9] - 300.0).abs() < 1e-6);
+    assert!((last[9] - 400.0).abs() < 1e-6);
     // io: output 1 switches on at t = 0, while the first motion runs (forward processing).
     let io = read("io.golden.jsonl");
     assert!(

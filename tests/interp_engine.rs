@@ -246,6 +246,9 @@ fn runs_are_deterministic_to_the_byte() {
     let source = std::fs::read_to_string(path).unwrap();
     let run = || {
         let (mut e, trace, events) = traced(&source);
+        // tower.rpl needs its blocks: the default cell.
+        e.controller_mut()
+            .set_cell(rpl::cell::world_tower::tower_cell());
         let mut host = BufferHost::default();
         e.start(None, Vec::new()).unwrap();
         assert!(matches!(

@@ -44,6 +44,9 @@ impl MachineState for Fake {
     fn force(&self) -> f64 {
         -3.5
     }
+    fn proximity(&self) -> f64 {
+        12.25
+    }
     fn triggered(&self) -> bool {
         false
     }
@@ -103,6 +106,7 @@ fn other_machine_functions() {
     assert_eq!(real("HAND", &[]), 42.5);
     assert_eq!(real("HELD", &[]), -1.0);
     assert_eq!(real("FORCE", &[]), -3.5);
+    assert_eq!(real("PROXIMITY", &[]), 12.25);
     assert_eq!(real("TRIGGERED", &[]), 0.0);
     let Ok(Value::Trans(p)) = call_machine("here", &[], &fake()) else {
         panic!("HERE did not give a transformation");

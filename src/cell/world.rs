@@ -54,6 +54,10 @@ pub const DEFAULT_STIFFNESS: f64 = 10.0;
 /// The range of `PROXIMITY()` in a cell without a proximity sensor, mm.
 pub const DEFAULT_PROXIMITY_RANGE: f64 = 300.0;
 
+/// Penetration below which a touch does not count as a contact, mm (rounding noise of a
+/// surface reached exactly).
+pub const CONTACT_DEPTH: f64 = 1e-6;
+
 /// The name contacts with the floor report.
 pub const FLOOR: &str = "floor";
 
@@ -413,7 +417,7 @@ impl World {
             reach = reach.max(h.tool_t_box.translation.vector.norm() + b.half.norm());
         }
         reach += 1.0;
-        let fingers = self.gripper_points(tool, opening);
+        let mut fingers = None;
         let back = -(tool.rotation * Vector3::z());
         let mut total = 0.0;
         for id in 0..=self.solids.len() {
@@ -439,6 +443,8 @@ impl World {
             };
             let mut depth: f64 = 0.0;
             let mut push = Vector3::zeros();
+            // The fingertips and palm, computed once a solid is near.
+            let fingers = *fingers.get_or_insert_with(|| self.gripper_points(tool, opening));
             for p in &fingers {
                 if let Some(c) = pen(p) {
                     push += c.normal * (stiffness * c.depth);
@@ -457,7 +463,7 @@ impl World {
             }
             let force = push.dot(&back);
             total += force;
-            let touching = depth > 0.0;
+            let touching = depth > CONTACT_DEPTH;
             if touching && !self.touching[id] {
                 self.started.push(ContactStart { object: id, force });
             }

@@ -143,6 +143,11 @@ pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String>
             rendered.join("")
         ))
     })?;
+    // Every program runs in the default cell, the block tower (until the cell loader's
+    // built-in `tower` replaces this in-code one).
+    engine
+        .controller_mut()
+        .set_cell(crate::cell::world_tower::tower_cell());
     let trace = SharedBuffer::default();
     let events = SharedBuffer::default();
     let sink = TraceFile::new(trace.clone(), joints)

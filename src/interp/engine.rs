@@ -186,6 +186,8 @@ pub struct Engine {
     pub(crate) reactions: Vec<Reaction>,
     pub(crate) priority: i64,
     pub(crate) triggered: bool,
+    /// The span of the statement of the last motion started, where a collision is reported.
+    pub(crate) motion_span: Span,
     steps: u64,
     /// The call stack of a run that failed, kept for the monitor's RETRY and PROCEED.
     failed_frames: Vec<Frame>,
@@ -239,6 +241,7 @@ impl Engine {
             reactions: Vec::new(),
             priority: 0,
             triggered: false,
+            motion_span: Span::at(0),
             steps: 0,
             failed_frames: Vec::new(),
         }
@@ -417,6 +420,7 @@ impl Engine {
         while self.controller.is_moving() {
             self.controller.tick(line);
         }
+        self.controller.take_collision();
         self.frames.clear();
         self.wait = None;
         self.state = RunState::Finished(Finish::Aborted);
@@ -476,6 +480,16 @@ impl Engine {
                 }
                 self.execute(instr, &program, host)
             }
+        };
+        let result = match self.controller.take_collision() {
+            Some(hit) => Err(RuntimeError::new(
+                RuntimeErrorKind::Collision {
+                    object: hit.object,
+                    depth: hit.depth,
+                },
+                self.motion_span,
+            )),
+            None => result,
         };
         match result {
             Ok(flow) => self.apply(flow, instr),
@@ -738,6 +752,8 @@ impl Engine {
         while self.controller.is_moving() {
             self.controller.tick(err.line);
         }
+        // A collision while braking is part of this failure.
+        self.controller.take_collision();
         self.controller.record(
             err.line,
             EventKind::Error {

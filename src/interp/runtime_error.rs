@@ -146,6 +146,22 @@ pub enum RuntimeErrorKind {
         minimum: f64,
     },
 
+    /// The gripper, or the part it holds, went deeper into an object than the collision depth
+    /// (`cell::world::COLLISION_DEPTH`, 3 mm).
+    #[error("collision with {object}: {depth:.1} mm deep")]
+    #[diagnostic(
+        code(rpl::runtime::collision),
+        help(
+            "the motion drove the gripper or the part it holds into {object}; approach it more slowly with a guarded motion (... UNTIL FORCE() > f), or move the location"
+        )
+    )]
+    Collision {
+        /// The object hit (a box, an obstacle, `table`, `floor`).
+        object: String,
+        /// The penetration when the collision was detected, mm.
+        depth: f64,
+    },
+
     /// PROMPT found no input.
     #[error("PROMPT: no input")]
     #[diagnostic(

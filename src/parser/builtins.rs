@@ -73,6 +73,7 @@ builtins! {
     Hand => "HAND", 0, Some(0), "`HAND()`: jaw opening, mm";
     Held => "HELD", 0, Some(0), "`HELD()`: true while the gripper holds a part";
     Force => "FORCE", 0, Some(0), "`FORCE()`: tool-z force, N";
+    Proximity => "PROXIMITY", 0, Some(0), "`PROXIMITY()`: distance along the tool z to the nearest surface, mm";
     Triggered => "TRIGGERED", 0, Some(0), "`TRIGGERED()`: did the last UNTIL fire";
     Encode => "$ENCODE", 0, None, "`$ENCODE(items)`: a string from values";
     Chr => "$CHR", 1, Some(1), "`$CHR(n)`";

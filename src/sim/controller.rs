@@ -18,6 +18,7 @@
 //! robot.tool⁻¹` for the chain, and `HERE` (and the trace's x..roll) is the tool point with the
 //! current TOOL. Precision points are joint values and bypass both.
 
+use crate::cell::world::{Collision, GripperGeometry, World};
 use crate::cell::{Cell, ScriptedInput};
 use crate::geometry::Pose;
 use crate::kinematics::{ConfigRequest, configuration, forward};
@@ -192,6 +193,10 @@ pub struct Controller {
     /// Scripted input events, in time order, and how many have been applied.
     input_script: Vec<ScriptedInput>,
     inputs_applied: usize,
+    /// The cell's state: box poses, the held box, contact, sensors.
+    world: World,
+    /// A collision the interpreter has not taken yet.
+    collision: Option<Collision>,
 }
 
 impl Controller {
@@ -221,6 +226,8 @@ impl Controller {
             cell: Cell::empty(),
             input_script: Vec::new(),
             inputs_applied: 0,
+            world: World::new(&Cell::empty(), geometry_of(&options.gripper)),
+            collision: None,
         }
     }
 
@@ -345,22 +352,35 @@ impl Controller {
     }
 
     /// OPENI / CLOSEI / RELAXI / GRASP: acts now (the caller has waited for the motion).
+    ///
+    /// Opening the jaws (or RELAX) lets go of a held box, which lands at once (a `grip` event
+    /// with `held` false at the opening it was held at); closing them further on a held box
+    /// does nothing (they are already closed on it).
     pub fn grip_now(&mut self, command: GripCommand, line: u32) {
+        let mut released = false;
+        if self.world.held().is_some() {
+            let opens = match command {
+                GripCommand::To(width) => width > self.gripper.opening() + 1e-9,
+                GripCommand::Relax => true,
+            };
+            if !opens {
+                self.grip_event(line);
+                return;
+            }
+            self.world.release();
+            self.grip_event(line);
+            released = true;
+        }
         self.gripper.command(command);
-        if !self.gripper.is_moving() {
+        if !self.gripper.is_moving() && !released {
             self.grip_event(line);
         }
     }
 
     fn grip_event(&mut self, line: u32) {
         let opening = self.gripper.opening();
-        self.record(
-            line,
-            EventKind::Grip {
-                opening,
-                held: false,
-            },
-        );
+        let held = self.world.held_reading();
+        self.record(line, EventKind::Grip { opening, held });
     }
 
     /// Signals.
@@ -384,7 +404,30 @@ impl Controller {
     /// input script.
     pub fn set_cell(&mut self, cell: Cell) {
         self.set_input_script(cell.events.clone());
+        self.world = World::new(&cell, geometry_of(&self.options.gripper));
+        self.collision = None;
         self.cell = cell;
+    }
+
+    /// The cell's state now: box poses, the held box, contact force, sensor readings.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Restarts the sensor noise generator from `seed` (the default seed is 1).
+    pub fn set_sensor_seed(&mut self, seed: u64) {
+        self.world.set_noise_seed(seed);
+    }
+
+    /// What `PROXIMITY()` reads now, mm.
+    pub fn proximity(&self) -> f64 {
+        self.world.proximity_reading(&self.tool_pose)
+    }
+
+    /// The first collision since the last call, taken: the interpreter turns it into
+    /// `rpl::runtime::collision` at the motion's statement.
+    pub fn take_collision(&mut self) -> Option<Collision> {
+        self.collision.take()
     }
 
     /// Scripted input events (a cell's `[[events]]`): each switches its input signal at the
@@ -564,13 +607,54 @@ impl Controller {
                 None => finished = true,
             }
         }
-        let motion_line = self.motion_line();
-        if self.gripper.tick(dt) {
-            self.grip_event(motion_line.unwrap_or(line));
+        let at = self.motion_line().unwrap_or(line);
+        let before = self.gripper.opening();
+        let mut rested = self.gripper.tick(dt);
+        let after = self.gripper.opening();
+        if after < before
+            && let Some(width) = self.world.try_grip(&self.tool_pose, before, after)
+        {
+            self.gripper.stop_at(width);
+            rested = true;
         }
+        if rested {
+            self.grip_event(at);
+        }
+        self.world.step(&self.tool_pose, self.gripper.opening());
+        self.world_events(at);
         self.write_sample(line);
         if finished {
             self.active = None;
+        }
+    }
+}
+
+/// The gripper's shape for the jaws of `options` (fingers as in `cell::world`).
+fn geometry_of(options: &GripperOptions) -> GripperGeometry {
+    GripperGeometry {
+        max_opening: options.max_opening,
+        ..GripperGeometry::default()
+    }
+}
+
+impl Controller {
+    /// Events of the world's last period: contacts that started, wired sensor signals that
+    /// switched, and the first collision (kept for the interpreter).
+    fn world_events(&mut self, line: u32) {
+        for i in 0..self.world.contacts_started().len() {
+            let contact = self.world.contacts_started()[i];
+            let object = self.world.object_name(contact.object).to_string();
+            let force = contact.force;
+            self.record(line, EventKind::Contact { object, force });
+        }
+        for i in 0..self.world.signal_changes().len() {
+            let (signal, on) = self.world.signal_changes()[i];
+            self.set_signal(signal, on, line);
+        }
+        if self.collision.is_none()
+            && let Some(collision) = self.world.collision()
+        {
+            self.collision = Some(collision.clone());
         }
     }
 }

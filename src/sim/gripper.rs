@@ -1,5 +1,6 @@
-//! The simulated gripper without a cell: parallel jaws whose opening moves at a constant speed
-//! toward the commanded width. Nothing is ever held (picking objects comes with the cell).
+//! The simulated gripper: parallel jaws whose opening moves at a constant speed toward the
+//! commanded width. What they catch is the cell's business (`cell::world`): the controller stops
+//! the jaws at a caught box's width with [`Gripper::stop_at`].
 
 /// Gripper parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,6 +69,18 @@ impl Gripper {
         self.opening != self.target
     }
 
+    /// The opening the jaws are moving to, mm.
+    pub fn target(&self) -> f64 {
+        self.target
+    }
+
+    /// The jaws meet a part `width` mm wide: they stop there, at rest.
+    pub fn stop_at(&mut self, width: f64) {
+        let width = width.clamp(0.0, self.options.max_opening);
+        self.opening = width;
+        self.target = width;
+    }
+
     /// Remembers a command for the start of the next motion (OPEN, CLOSE, RELAX).
     pub fn set_pending(&mut self, command: GripCommand) {
         self.pending = Some(command);
@@ -132,5 +145,16 @@ mod tests {
         assert!((g.opening() - 70.0).abs() < 1e-9);
         g.command(GripCommand::Relax);
         assert!(!g.is_moving());
+    }
+
+    #[test]
+    fn jaws_stopped_by_a_part_are_at_rest_at_its_width() {
+        let mut g = Gripper::new(GripperOptions::default());
+        g.command(GripCommand::To(0.0));
+        g.tick(0.3);
+        g.stop_at(50.0);
+        assert!(!g.is_moving());
+        assert_eq!((g.opening(), g.target()), (50.0, 50.0));
+        assert!(!g.tick(0.004));
     }
 }

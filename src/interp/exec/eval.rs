@@ -57,11 +57,15 @@ impl MachineState for StateView<'_> {
     }
 
     fn held(&self) -> bool {
-        false
+        self.controller.world().held_reading()
     }
 
     fn force(&self) -> f64 {
-        0.0
+        self.controller.world().force_reading()
+    }
+
+    fn proximity(&self) -> f64 {
+        self.controller.proximity()
     }
 
     fn triggered(&self) -> bool {

@@ -151,6 +151,8 @@ impl Engine {
             None => self.controller.start_motion(kind, line),
         };
         started.map_err(|e| RuntimeError::new(e, blame))?;
+        // A collision during this motion is reported at its statement.
+        self.motion_span = stmt.span;
         match until {
             Some(condition) => {
                 self.triggered = false;

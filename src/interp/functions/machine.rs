@@ -31,8 +31,12 @@ pub trait MachineState {
     fn hand_opening(&self) -> f64;
     /// True while the gripper holds a part.
     fn held(&self) -> bool;
-    /// Force along the tool Z axis, N.
+    /// Force along the tool Z axis, N: positive when something pushes the tool back (it
+    /// presses along its z onto a surface).
     fn force(&self) -> f64;
+    /// Distance along the tool Z axis from the tool point to the nearest surface, mm, within
+    /// the proximity sensor's range.
+    fn proximity(&self) -> f64;
     /// Whether the `UNTIL` of the last guarded motion fired.
     fn triggered(&self) -> bool;
     /// Whether variable `name` has a value; `index` is given for an array element.
@@ -114,6 +118,7 @@ pub fn call_machine(
         "HAND" => Value::Real(state.hand_opening()),
         "HELD" => Value::from_bool(state.held()),
         "FORCE" => Value::Real(state.force()),
+        "PROXIMITY" => Value::Real(state.proximity()),
         "TRIGGERED" => Value::from_bool(state.triggered()),
         _ => {
             return Err(ValueError::UnknownFunction {

@@ -105,6 +105,7 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("HAND", Machine, 0, Some(0), Real),
     info("HELD", Machine, 0, Some(0), Real),
     info("FORCE", Machine, 0, Some(0), Real),
+    info("PROXIMITY", Machine, 0, Some(0), Real),
     info("TRIGGERED", Machine, 0, Some(0), Real),
     info("$ENCODE", Pure, 0, None, Str),
     info("$CHR", Pure, 1, Some(1), Str),
