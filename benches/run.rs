@@ -22,6 +22,10 @@ fn tower(c: &mut Criterion) {
             EngineOptions::default(),
         )
         .unwrap();
+        // The default cell: tower.rpl picks and places its blocks.
+        engine
+            .controller_mut()
+            .set_cell(rpl::cell::world_tower::tower_cell());
         let file = std::fs::File::create(&path).unwrap();
         let sink = TraceFile::new(file, robot.dof()).unwrap();
         engine.controller_mut().set_trace_sink(Box::new(sink));

@@ -373,6 +373,7 @@ fn driving_into_the_table_is_a_collision_at_the_motion_statement() {
     assert!(depth > 3.0 && depth <= 5.0, "{depth}");
     assert!(err.message().starts_with("collision with table: "));
     assert!(text(&events).contains(r#""code":"rpl::runtime::collision""#));
+    insta::assert_snapshot!(rpl::diagnostic::render_plain(err.as_ref()));
 }
 
 #[test]

@@ -72,9 +72,19 @@ impl Solid {
 
     /// Distance from `p` to the world bounding box (0 inside it).
     pub fn aabb_distance(&self, p: &Vector3<f64>) -> f64 {
-        let below = (self.aabb_min - p).sup(&Vector3::zeros());
-        let above = (p - self.aabb_max).sup(&Vector3::zeros());
-        (below + above).norm()
+        self.aabb_distance_squared(p).sqrt()
+    }
+
+    /// The square of [`Solid::aabb_distance`] (no square root: the per-period far test).
+    pub fn aabb_distance_squared(&self, p: &Vector3<f64>) -> f64 {
+        let mut sum = 0.0;
+        for k in 0..3 {
+            let gap = (self.aabb_min[k] - p[k]).max(p[k] - self.aabb_max[k]);
+            if gap > 0.0 {
+                sum += gap * gap;
+            }
+        }
+        sum
     }
 
     /// The point `p` in the solid's own frame (centre at the origin).

@@ -408,24 +408,24 @@ impl World {
     fn contacts(&mut self, tool: &Pose, opening: f64) -> f64 {
         let g = self.geometry;
         let tool_point = tool.translation.vector;
-        let mut reach = g
-            .finger_length
-            .hypot(g.max_opening / 2.0 + g.finger_thickness);
+        // The farthest gripper point from the tool point: a palm corner.
+        let half_span = g.max_opening / 2.0 + g.finger_thickness;
+        let mut reach = (g.finger_length * g.finger_length + half_span * half_span).sqrt();
         let held = self.held_points();
         if let Some(h) = self.held {
             let b = &self.solids[h.index];
             reach = reach.max(h.tool_t_box.translation.vector.norm() + b.half.norm());
         }
         reach += 1.0;
+        let reach_squared = reach * reach;
         let mut fingers = None;
-        let back = -(tool.rotation * Vector3::z());
         let mut total = 0.0;
         for id in 0..=self.solids.len() {
             let is_floor = id == self.solids.len();
             let skip = match held {
                 Some((index, _)) if index == id => true,
                 _ if is_floor => tool_point.z > reach,
-                _ => self.solids[id].aabb_distance(&tool_point) > reach,
+                _ => self.solids[id].aabb_distance_squared(&tool_point) > reach_squared,
             };
             if skip {
                 self.touching[id] = false;
@@ -461,7 +461,7 @@ impl World {
                     depth = depth.max(c.depth);
                 }
             }
-            let force = push.dot(&back);
+            let force = -push.dot(&(tool.rotation * Vector3::z()));
             total += force;
             let touching = depth > CONTACT_DEPTH;
             if touching && !self.touching[id] {

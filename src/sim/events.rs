@@ -22,18 +22,20 @@ pub enum EventKind {
         /// The text, without the final line break.
         text: String,
     },
-    /// The gripper moved or settled.
+    /// The jaws came to rest, caught a part (they stop at its width, `held` true) or let go of
+    /// one (`held` false, at the opening it was held at).
     Grip {
         /// Jaw opening, mm.
         opening: f64,
         /// Whether it holds a part.
         held: bool,
     },
-    /// The tool touched an object.
+    /// The gripper (or the part it holds) started touching an object: a box, an obstacle,
+    /// `table` or `floor`.
     Contact {
         /// The object's name.
         object: String,
-        /// Contact force, N.
+        /// That object's share of `FORCE()` in the period the contact started, N.
         force: f64,
     },
     /// A REACT or REACTI fired.
