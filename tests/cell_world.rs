@@ -100,6 +100,25 @@ fn the_tower_program_stacks_c_a_b_in_the_cell() {
 }
 
 #[test]
+fn a_misplaced_location_shows_in_the_final_state_of_the_cell() {
+    // P_A1 taught 60 mm off in x: A is let go over the bare table beside C, at (610, −150),
+    // 26 mm above it (A's bottom at 275 − 25 = 250), and lands on the table (centre 225); B,
+    // put at P_B2 over C, falls onto C's top (250): centre 275. The tower is not built, and
+    // the cell shows it.
+    let taught = "p.a1     -1 0 0   0 1 0   0 0 -1   550 -150  275";
+    let tower = tower_source();
+    assert!(tower.contains(taught));
+    let wrong = tower.replace(taught, "p.a1     -1 0 0   0 1 0   0 0 -1   610 -150  275");
+    let (mut e, _, _) = in_tower(&wrong);
+    finished(&run(&mut e, None));
+    let world = e.controller().world();
+    let at = |name: &str| world.box_pose(name).unwrap().translation.vector;
+    assert!((at("A") - nalgebra::Vector3::new(610.0, -150.0, 225.0)).norm() < 1e-6);
+    assert!((at("B") - nalgebra::Vector3::new(550.0, -150.0, 275.0)).norm() < 1e-6);
+    assert!((at("C") - nalgebra::Vector3::new(550.0, -150.0, 225.0)).norm() < 1e-9);
+}
+
+#[test]
 fn a_guarded_descent_onto_the_table_stops_within_one_period_of_contact() {
     let source = format!(
         ".PROGRAM main()

@@ -603,6 +603,7 @@ impl Engine {
         while self.controller.is_moving() {
             self.controller.tick(line);
         }
+        self.controller.take_collision();
     }
 
     pub(crate) fn here_span(&self) -> Span {
