@@ -132,6 +132,10 @@ pub struct World {
     sensors: Vec<SensorChannel>,
     signal_changes: Vec<(i64, bool)>,
     noise: NoiseSource,
+    /// A ball (centre, radius) the tool point can move in without the gripper (or the held
+    /// box) reaching any object: while it stays inside, the contact test is skipped. Found by
+    /// the last full test that found nothing near; dropped when a box is caught or let go.
+    free_ball: Option<(Vector3<f64>, f64)>,
 }
 
 impl World {
@@ -175,6 +179,7 @@ impl World {
                 .collect(),
             signal_changes: Vec::with_capacity(cell.sensors.len()),
             noise: NoiseSource::new(DEFAULT_NOISE_SEED),
+            free_ball: None,
         }
     }
 
@@ -310,6 +315,7 @@ impl World {
                 // The closing jaws centre the box between them.
                 tool_t_box.translation.vector.y = 0.0;
                 self.solids[index].set_pose(tool * tool_t_box);
+                self.free_ball = None;
                 self.held = Some(Held {
                     index,
                     tool_t_box,
@@ -325,6 +331,7 @@ impl World {
     /// index.
     pub fn release(&mut self) -> Option<usize> {
         let held = self.held.take()?;
+        self.free_ball = None;
         let landed = self.landing_pose(held.index);
         self.solids[held.index].set_pose(landed);
         Some(held.index)
@@ -408,6 +415,12 @@ impl World {
     fn contacts(&mut self, tool: &Pose, opening: f64) -> f64 {
         let g = self.geometry;
         let tool_point = tool.translation.vector;
+        if let Some((centre, radius)) = self.free_ball
+            && (tool_point - centre).norm_squared() < radius * radius
+        {
+            // Nothing within reach, as at the last full test: no contact flag is set.
+            return 0.0;
+        }
         // The farthest gripper point from the tool point: a palm corner.
         let half_span = g.max_opening / 2.0 + g.finger_thickness;
         let mut reach = (g.finger_length * g.finger_length + half_span * half_span).sqrt();
@@ -420,13 +433,26 @@ impl World {
         let reach_squared = reach * reach;
         let mut fingers = None;
         let mut total = 0.0;
+        // How far the tool point can move before anything is within reach, while all is far.
+        let mut clearance = f64::INFINITY;
+        let mut near = false;
         for id in 0..=self.solids.len() {
             let is_floor = id == self.solids.len();
             let skip = match held {
                 Some((index, _)) if index == id => true,
-                _ if is_floor => tool_point.z > reach,
-                _ => self.solids[id].aabb_distance_squared(&tool_point) > reach_squared,
+                _ if is_floor => {
+                    clearance = clearance.min(tool_point.z - reach);
+                    tool_point.z > reach
+                }
+                _ => {
+                    let d2 = self.solids[id].aabb_distance_squared(&tool_point);
+                    if d2 > reach_squared {
+                        clearance = clearance.min(d2.sqrt() - reach);
+                    }
+                    d2 > reach_squared
+                }
             };
+            near |= !skip;
             if skip {
                 self.touching[id] = false;
                 self.colliding[id] = false;
@@ -477,6 +503,7 @@ impl World {
             }
             self.colliding[id] = colliding;
         }
+        self.free_ball = (!near).then_some((tool_point, clearance));
         total
     }
 

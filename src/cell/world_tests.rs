@@ -185,3 +185,29 @@ fn proximity_is_the_distance_along_the_tool_z() {
         DEFAULT_PROXIMITY_RANGE
     );
 }
+
+#[test]
+fn skipping_far_periods_never_misses_a_contact() {
+    // Down from z = 400 to 196 over the table, then up and sideways into A's side with the
+    // jaws at 20 mm (fingertips at y = 150 ± 15, inside A's y range), in 0.5 mm steps: the
+    // stepped world (which skips the test while the tool stays in its free ball) finds the
+    // force a fresh world finds at every point, and each contact and collision once.
+    let mut stepped = world();
+    let mut path: Vec<(Pose, f64)> = (0..=408)
+        .map(|k| (down(500.0, 150.0, 400.0 - 0.5 * f64::from(k)), 80.0))
+        .collect();
+    path.extend((0..=100).map(|k| (down(400.0 + 1.5 * f64::from(k), 150.0, 240.0), 20.0)));
+    let (mut contacts, mut collisions) = (0, 0);
+    for (tool, opening) in &path {
+        stepped.step(tool, *opening);
+        let mut fresh = world();
+        fresh.step(tool, *opening);
+        assert_eq!(stepped.force(), fresh.force(), "at {:?}", tool.translation);
+        if !stepped.contacts_started().is_empty() {
+            contacts += 1;
+        }
+        collisions += usize::from(stepped.collision().is_some());
+    }
+    // The table (at z < 200) and A's side (at x > 525): two contacts, two collisions.
+    assert_eq!((contacts, collisions), (2, 2));
+}

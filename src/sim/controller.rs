@@ -18,7 +18,7 @@
 //! robot.tool⁻¹` for the chain, and `HERE` (and the trace's x..roll) is the tool point with the
 //! current TOOL. Precision points are joint values and bypass both.
 
-use crate::cell::world::{Collision, GripperGeometry, World};
+use crate::cell::world::{Collision, World};
 use crate::cell::{Cell, ScriptedInput};
 use crate::geometry::Pose;
 use crate::kinematics::{ConfigRequest, configuration, forward};
@@ -31,6 +31,11 @@ use crate::sim::{Event, EventKind, OutputError, TraceSample};
 use crate::trajectory::{
     MotionKind, MotionRequest, PlanError, PlanOptions, Samples, SpeedSetting, Trajectory, plan,
 };
+
+// The controller's side of the cell's world: accessors and the world's events.
+#[path = "controller_world.rs"]
+mod world;
+use world::geometry_of;
 
 /// Settings of a controller that do not change during a run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -409,27 +414,6 @@ impl Controller {
         self.cell = cell;
     }
 
-    /// The cell's state now: box poses, the held box, contact force, sensor readings.
-    pub fn world(&self) -> &World {
-        &self.world
-    }
-
-    /// Restarts the sensor noise generator from `seed` (the default seed is 1).
-    pub fn set_sensor_seed(&mut self, seed: u64) {
-        self.world.set_noise_seed(seed);
-    }
-
-    /// What `PROXIMITY()` reads now, mm.
-    pub fn proximity(&self) -> f64 {
-        self.world.proximity_reading(&self.tool_pose)
-    }
-
-    /// The first collision since the last call, taken: the interpreter turns it into
-    /// `rpl::runtime::collision` at the motion's statement.
-    pub fn take_collision(&mut self) -> Option<Collision> {
-        self.collision.take()
-    }
-
     /// Scripted input events (a cell's `[[events]]`): each switches its input signal at the
     /// first control period whose time is at or after its `t`. Replaces any earlier script;
     /// events already past are applied at the next period.
@@ -625,36 +609,6 @@ impl Controller {
         self.write_sample(line);
         if finished {
             self.active = None;
-        }
-    }
-}
-
-/// The gripper's shape for the jaws of `options` (fingers as in `cell::world`).
-fn geometry_of(options: &GripperOptions) -> GripperGeometry {
-    GripperGeometry {
-        max_opening: options.max_opening,
-        ..GripperGeometry::default()
-    }
-}
-
-impl Controller {
-    /// Events of the world's last period: contacts that started, wired sensor signals that
-    /// switched, and the first collision (kept for the interpreter).
-    fn world_events(&mut self, line: u32) {
-        for i in 0..self.world.contacts_started().len() {
-            let contact = self.world.contacts_started()[i];
-            let object = self.world.object_name(contact.object).to_string();
-            let force = contact.force;
-            self.record(line, EventKind::Contact { object, force });
-        }
-        for i in 0..self.world.signal_changes().len() {
-            let (signal, on) = self.world.signal_changes()[i];
-            self.set_signal(signal, on, line);
-        }
-        if self.collision.is_none()
-            && let Some(collision) = self.world.collision()
-        {
-            self.collision = Some(collision.clone());
         }
     }
 }
