@@ -58,7 +58,8 @@ pub const DEFAULT_PROXIMITY_RANGE: f64 = 300.0;
 /// surface reached exactly).
 pub const CONTACT_DEPTH: f64 = 1e-6;
 
-/// The name contacts with the floor report.
+/// The name contacts with the floor report (the floor, z = 0, is a contact surface in cells
+/// with a table; a released box with nothing under it lands on it in any cell).
 pub const FLOOR: &str = "floor";
 
 /// The seed of the sensor noise generator unless set otherwise.
@@ -120,6 +121,9 @@ pub struct World {
     /// Boxes first (`0..n_boxes`, in the cell's order), then obstacles, then the table.
     solids: Vec<Solid>,
     n_boxes: usize,
+    /// Whether the floor z = 0 is a contact surface: in a cell with a table (a cell without
+    /// one has nothing around the arm, whatever its reach below z = 0).
+    floor: bool,
     floor_stiffness: f64,
     geometry: GripperGeometry,
     held: Option<Held>,
@@ -162,6 +166,7 @@ impl World {
         let objects = solids.len() + 1;
         World {
             n_boxes: cell.boxes.len(),
+            floor: cell.table.is_some(),
             solids,
             floor_stiffness,
             geometry,
@@ -279,7 +284,11 @@ impl World {
         let origin = Point3::from(tool.translation.vector);
         let dir = tool.rotation * Vector3::z();
         let held = self.held.map(|h| h.index);
-        let mut nearest = floor_ray(&origin, &dir).unwrap_or(f64::INFINITY);
+        let mut nearest = if self.floor {
+            floor_ray(&origin, &dir).unwrap_or(f64::INFINITY)
+        } else {
+            f64::INFINITY
+        };
         for (i, solid) in self.solids.iter().enumerate() {
             if Some(i) != held
                 && let Some(t) = solid.ray(&origin, &dir)
@@ -440,6 +449,7 @@ impl World {
             let is_floor = id == self.solids.len();
             let skip = match held {
                 Some((index, _)) if index == id => true,
+                _ if is_floor && !self.floor => true,
                 _ if is_floor => {
                     clearance = clearance.min(tool_point.z - reach);
                     tool_point.z > reach

@@ -211,3 +211,18 @@ fn skipping_far_periods_never_misses_a_contact() {
     // The table (at z < 200) and A's side (at x > 525): two contacts, two collisions.
     assert_eq!((contacts, collisions), (2, 2));
 }
+
+#[test]
+fn a_cell_without_a_table_has_no_floor_to_touch() {
+    // Below z = 0 in the empty cell: no force, no contact, nothing in sight.
+    let mut w = World::new(&Cell::empty(), GripperGeometry::default());
+    w.step(&down(400.0, 0.0, -50.0), 80.0);
+    assert_eq!(w.force(), 0.0);
+    assert!(w.contacts_started().is_empty() && w.collision().is_none());
+    assert_eq!(w.proximity(&down(400.0, 0.0, 100.0), 300.0), 300.0);
+    // With the table, the floor beyond its edge (x = 900 > 800) pushes back like the table.
+    let mut w = world();
+    w.step(&down(900.0, 0.0, -1.0), 80.0);
+    assert!((w.force() - 20.0).abs() < 1e-9);
+    assert_eq!(w.object_name(w.contacts_started()[0].object), FLOOR);
+}
