@@ -1,6 +1,7 @@
-//! Speed of the interpreter and the simulated controller: the tower program (programs/tower.rpl,
-//! 22.2 s of simulated time, 5554 control periods) run to the end with its trace written to a
-//! file. Target: at least 5,000 times faster than real time, i.e. one run in under 4.4 ms.
+//! Speed of the interpreter and the simulated controller: the tower program (programs/tower.rpl
+//! in the tower cell, 20.7 s of simulated time, 5173 control periods) run to the end with its
+//! trace written to a file. Target: at least 5,000 times faster than real time, i.e. one run in
+//! under 4.1 ms.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
