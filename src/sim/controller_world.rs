@@ -56,3 +56,80 @@ impl Controller {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::cell::world_tower::tower_cell;
+    use crate::geometry::trans;
+    use crate::robot::builtin_robot;
+    use crate::sim::{Controller, ControllerOptions, EventFile, GripCommand, SharedBuffer};
+
+    /// A PUMA in the tower cell with its tool point at B's centre (550, 150, 275), pointing
+    /// down, jaws open; events into the returned buffer.
+    fn at_b() -> (Controller, SharedBuffer) {
+        let mut c = Controller::new(
+            builtin_robot("puma560").unwrap(),
+            ControllerOptions::default(),
+        );
+        c.set_cell(tower_cell());
+        let target = trans(550.0, 150.0, 275.0, 0.0, 180.0, 0.0);
+        let request = crate::kinematics::ConfigRequest::default();
+        let q = crate::kinematics::solve_near(c.effective_robot(), &target, c.joints(), &request)
+            .unwrap();
+        c.set_joints(q.joints);
+        let events = SharedBuffer::default();
+        c.set_event_sink(Box::new(EventFile::new(events.clone())));
+        (c, events)
+    }
+
+    fn settle(c: &mut Controller) {
+        while c.is_busy() {
+            c.tick(7);
+        }
+    }
+
+    #[test]
+    fn closing_on_b_holds_it_and_closing_again_changes_nothing() {
+        let (mut c, events) = at_b();
+        c.grip_now(GripCommand::To(0.0), 7);
+        settle(&mut c);
+        // 80 → 50 mm at 100 mm/s: 0.3 s = 75 periods.
+        assert_eq!(c.ticks(), 75);
+        assert!((c.gripper().opening() - 50.0).abs() < 1e-9);
+        assert_eq!(c.world().held_name(), Some("B"));
+        c.grip_now(GripCommand::To(0.0), 8);
+        assert!(!c.is_busy());
+        assert!((c.gripper().opening() - 50.0).abs() < 1e-9);
+        c.finish_output().unwrap();
+        let text = String::from_utf8(events.bytes()).unwrap();
+        let grips: Vec<&str> = text.lines().filter(|l| l.contains("grip")).collect();
+        assert_eq!(
+            grips,
+            [
+                r#"{"t":0.300000,"kind":"grip","line":7,"opening":50.000000,"held":true}"#,
+                r#"{"t":0.300000,"kind":"grip","line":8,"opening":50.000000,"held":true}"#,
+            ]
+        );
+    }
+
+    #[test]
+    fn relax_lets_go_where_the_jaws_are() {
+        let (mut c, events) = at_b();
+        c.grip_now(GripCommand::To(0.0), 7);
+        settle(&mut c);
+        c.grip_now(GripCommand::Relax, 9);
+        assert!(c.world().held().is_none());
+        assert!((c.gripper().opening() - 50.0).abs() < 1e-9);
+        // B was resting on A: it lands there again, centre 275.
+        let b = c.world().box_pose("B").unwrap().translation.vector;
+        assert!((b.z - 275.0).abs() < 1e-6, "{b:?}");
+        c.finish_output().unwrap();
+        let text = String::from_utf8(events.bytes()).unwrap();
+        assert_eq!(
+            text.lines()
+                .filter(|l| l.contains(r#""held":false"#))
+                .count(),
+            1
+        );
+    }
+}
