@@ -1,6 +1,7 @@
-//! Speed of the interpreter and the simulated controller: the tower program (programs/tower.rpl,
-//! 22.2 s of simulated time, 5554 control periods) run to the end with its trace written to a
-//! file. Target: at least 5,000 times faster than real time, i.e. one run in under 4.4 ms.
+//! Speed of the interpreter and the simulated controller: the tower program (programs/tower.rpl
+//! in the tower cell, 20.7 s of simulated time, 5173 control periods) run to the end with its
+//! trace written to a file. Target: at least 5,000 times faster than real time, i.e. one run in
+//! under 4.1 ms.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -22,6 +23,10 @@ fn tower(c: &mut Criterion) {
             EngineOptions::default(),
         )
         .unwrap();
+        // The default cell: tower.rpl picks and places its blocks.
+        engine
+            .controller_mut()
+            .set_cell(rpl::cell::builtin_cell("tower").unwrap());
         let file = std::fs::File::create(&path).unwrap();
         let sink = TraceFile::new(file, robot.dof()).unwrap();
         engine.controller_mut().set_trace_sink(Box::new(sink));

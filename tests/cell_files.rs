@@ -90,10 +90,10 @@ fn good_file_loads_with_defaults() {
     let table = cell.table.as_ref().unwrap();
     assert_eq!(table.height, 100.0);
     assert_eq!(table.size, [600.0, 600.0]);
-    // Documented defaults: centre [0, 0], 100 N/mm, 0.1 kg, grey.
+    // Documented defaults: centre [0, 0], 10 N/mm, 0.1 kg, grey.
     assert_eq!(table.centre, [0.0, 0.0]);
     assert_eq!(table.stiffness, DEFAULT_TABLE_STIFFNESS);
-    assert_eq!(DEFAULT_TABLE_STIFFNESS, 100.0);
+    assert_eq!(DEFAULT_TABLE_STIFFNESS, 10.0);
     assert_eq!(cell.boxes.len(), 2);
     assert_eq!(cell.boxes[0].mass, DEFAULT_BOX_MASS);
     assert_eq!(DEFAULT_BOX_MASS, 0.1);

@@ -11,7 +11,7 @@
 //! height = 200                        # mm, z of the table top
 //! centre = [500, 0]                   # mm, optional, default [0, 0]
 //! size = [800, 1000]                  # mm, extent along x and y
-//! stiffness = 100                     # N/mm, optional
+//! stiffness = 10                      # N/mm, optional
 //! [[boxes]]                           # objects the gripper can pick
 //! name = "A"
 //! size = [50, 50, 50]                 # mm, edges along the box's own x, y, z
@@ -50,8 +50,9 @@ use crate::geometry::{Pose, rpy};
 
 /// Mass of a box whose file gives none, kg (a 50 mm wooden cube is about 0.08 kg).
 pub const DEFAULT_BOX_MASS: f64 = 0.1;
-/// Contact stiffness of a table whose file gives none, N/mm: 1 mm of penetration reads 100 N.
-pub const DEFAULT_TABLE_STIFFNESS: f64 = 100.0;
+/// Contact stiffness of a table whose file gives none, N/mm: 1 mm of penetration reads 10 N, the
+/// same stiffness the world gives boxes and obstacles.
+pub const DEFAULT_TABLE_STIFFNESS: f64 = crate::cell::world::DEFAULT_STIFFNESS;
 
 const TOP_KEYS: &[&str] = &[
     "name",

@@ -7,6 +7,10 @@
 //!
 //! Units: mm, degrees (in files), kg, N, s. Poses are world poses of a box's centre.
 
+pub mod contact;
+pub mod sensors;
+pub mod world;
+
 use crate::geometry::Pose;
 
 mod builtin;

@@ -18,6 +18,7 @@
 //! robot.tool⁻¹` for the chain, and `HERE` (and the trace's x..roll) is the tool point with the
 //! current TOOL. Precision points are joint values and bypass both.
 
+use crate::cell::world::{Collision, World};
 use crate::cell::{Cell, ScriptedInput};
 use crate::geometry::Pose;
 use crate::kinematics::{ConfigRequest, configuration, forward};
@@ -30,6 +31,11 @@ use crate::sim::{Event, EventKind, OutputError, TraceSample};
 use crate::trajectory::{
     MotionKind, MotionRequest, PlanError, PlanOptions, Samples, SpeedSetting, Trajectory, plan,
 };
+
+// The controller's side of the cell's world: accessors and the world's events.
+#[path = "controller_world.rs"]
+mod world;
+use world::geometry_of;
 
 /// Settings of a controller that do not change during a run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -192,6 +198,10 @@ pub struct Controller {
     /// Scripted input events, in time order, and how many have been applied.
     input_script: Vec<ScriptedInput>,
     inputs_applied: usize,
+    /// The cell's state: box poses, the held box, contact, sensors.
+    world: World,
+    /// A collision the interpreter has not taken yet.
+    collision: Option<Collision>,
 }
 
 impl Controller {
@@ -221,6 +231,8 @@ impl Controller {
             cell: Cell::empty(),
             input_script: Vec::new(),
             inputs_applied: 0,
+            world: World::new(&Cell::empty(), geometry_of(&options.gripper)),
+            collision: None,
         }
     }
 
@@ -345,22 +357,35 @@ impl Controller {
     }
 
     /// OPENI / CLOSEI / RELAXI / GRASP: acts now (the caller has waited for the motion).
+    ///
+    /// Opening the jaws (or RELAX) lets go of a held box, which lands at once (a `grip` event
+    /// with `held` false at the opening it was held at); closing them further on a held box
+    /// does nothing (they are already closed on it).
     pub fn grip_now(&mut self, command: GripCommand, line: u32) {
+        let mut released = false;
+        if self.world.held().is_some() {
+            let opens = match command {
+                GripCommand::To(width) => width > self.gripper.opening() + 1e-9,
+                GripCommand::Relax => true,
+            };
+            if !opens {
+                self.grip_event(line);
+                return;
+            }
+            self.world.release();
+            self.grip_event(line);
+            released = true;
+        }
         self.gripper.command(command);
-        if !self.gripper.is_moving() {
+        if !self.gripper.is_moving() && !released {
             self.grip_event(line);
         }
     }
 
     fn grip_event(&mut self, line: u32) {
         let opening = self.gripper.opening();
-        self.record(
-            line,
-            EventKind::Grip {
-                opening,
-                held: false,
-            },
-        );
+        let held = self.world.held_reading();
+        self.record(line, EventKind::Grip { opening, held });
     }
 
     /// Signals.
@@ -384,6 +409,8 @@ impl Controller {
     /// input script.
     pub fn set_cell(&mut self, cell: Cell) {
         self.set_input_script(cell.events.clone());
+        self.world = World::new(&cell, geometry_of(&self.options.gripper));
+        self.collision = None;
         self.cell = cell;
     }
 
@@ -564,10 +591,21 @@ impl Controller {
                 None => finished = true,
             }
         }
-        let motion_line = self.motion_line();
-        if self.gripper.tick(dt) {
-            self.grip_event(motion_line.unwrap_or(line));
+        let at = self.motion_line().unwrap_or(line);
+        let before = self.gripper.opening();
+        let mut rested = self.gripper.tick(dt);
+        let after = self.gripper.opening();
+        if after < before
+            && let Some(width) = self.world.try_grip(&self.tool_pose, before, after)
+        {
+            self.gripper.stop_at(width);
+            rested = true;
         }
+        if rested {
+            self.grip_event(at);
+        }
+        self.world.step(&self.tool_pose, self.gripper.opening());
+        self.world_events(at);
         self.write_sample(line);
         if finished {
             self.active = None;
