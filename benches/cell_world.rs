@@ -6,8 +6,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-use rpl::cell::world::{GripperGeometry, World};
 use rpl::cell::builtin_cell;
+use rpl::cell::world::{GripperGeometry, World};
 use rpl::geometry::trans;
 
 fn world_step(c: &mut Criterion) {
