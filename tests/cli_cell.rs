@@ -58,6 +58,23 @@ fn scripted_inputs_of_a_cell_file_reach_the_program() {
 }
 
 #[test]
+fn without_cell_a_program_runs_in_its_sibling_cell_file() {
+    // programs/feeder.cell.toml sits next to programs/feeder.rpl: `rpl run` takes it, as
+    // `rpl test` does, so the scripted input arrives; `--cell tower` overrides it and the
+    // input never comes (the run ends at its step budget instead of at t = 4 s).
+    let out = rpl(&["run", &program("feeder.rpl")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout(&out).contains("part ready at t = 1\n"));
+    let explicit = rpl(&[
+        "run",
+        &program("feeder.rpl"),
+        "--cell",
+        &program("feeder.cell.toml"),
+    ]);
+    assert_eq!(stdout(&explicit), stdout(&out));
+}
+
+#[test]
 fn a_bad_cell_file_exits_2_with_the_located_diagnostic() {
     let bad = scratch_file("bad.cell.toml", "[table]\nheight = 200\nsize = [800, -1]\n");
     let out = rpl(&["run", &program("io.rpl"), "--cell", bad.to_str().unwrap()]);
@@ -84,7 +101,7 @@ fn run_help_lists_every_builtin_cell() {
             "{name} missing from\n{help}"
         );
     }
-    assert!(help.contains("[default: tower]"), "{help}");
+    assert!(help.contains("else `tower`"), "{help}");
 }
 
 #[test]

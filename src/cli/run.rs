@@ -27,9 +27,10 @@ pub struct Args {
     pub robot: String,
     /// The cell around the arm: a built-in cell (`tower`, the notes' block-tower task with
     /// blocks A, B, C and D, force sensor on input 1001, part-present on 1002; `empty`, nothing)
-    /// or a cell file (TOML, see the README)
-    #[arg(long, default_value = DEFAULT_CELL)]
-    pub cell: String,
+    /// or a cell file (TOML, see the README). Default: FILE's sibling NAME.cell.toml if there is
+    /// one (as `rpl test` does), else `tower`
+    #[arg(long)]
+    pub cell: Option<String>,
     /// Write the joint trace (CSV, one row per control period)
     #[arg(long)]
     pub trace: Option<PathBuf>,
@@ -88,7 +89,11 @@ pub fn run(args: Args) -> Status {
             return Status::BadInput;
         }
     };
-    let cell = match load_cell(&args.cell) {
+    let cell_name = args
+        .cell
+        .clone()
+        .unwrap_or_else(|| default_cell_for(&args.file));
+    let cell = match load_cell(&cell_name) {
         Ok(cell) => cell,
         Err(err) => {
             eprint_diagnostic(&err);
@@ -191,4 +196,16 @@ pub fn run(args: Args) -> Status {
 /// its end and the exit status still reports it, where `print!` would panic.
 fn say(text: std::fmt::Arguments) {
     let _ = std::io::stdout().lock().write_fmt(text);
+}
+
+/// The cell a program runs in without `--cell`: the sibling `NAME.cell.toml` of `NAME.rpl` when
+/// it exists (the golden runner's rule, so `rpl run --trace` and `rpl test` agree), else the
+/// default cell.
+fn default_cell_for(file: &std::path::Path) -> String {
+    let sibling = file.with_extension("cell.toml");
+    if sibling.is_file() {
+        sibling.display().to_string()
+    } else {
+        DEFAULT_CELL.to_string()
+    }
 }
