@@ -28,6 +28,7 @@ fn trace_rows(c: &mut Criterion) {
                     tool: &tool,
                     hand: 40.0,
                     line: 7,
+                    servo: None,
                 }))
                 .unwrap();
         })

@@ -47,6 +47,7 @@ fn trace_rows_exact_bytes() {
         tool: &tool,
         hand: 12.3456789,
         line: 12,
+        servo: None,
     })
     .unwrap();
     // Sample 2: roll -179.9999999 prints as -180.000000, written in its canonical form 180.
@@ -57,6 +58,7 @@ fn trace_rows_exact_bytes() {
         tool: &tool,
         hand: 0.0,
         line: 0,
+        servo: None,
     })
     .unwrap();
     let bytes = w.finish().unwrap();
@@ -76,6 +78,7 @@ fn trace_rejects_bad_samples() {
         tool: &tool,
         hand: 0.0,
         line: 1,
+        servo: None,
     };
     let e = w.write(&sample(&[0.0, 0.0], 0.0)).unwrap_err();
     assert_eq!(e.to_string(), "trace sample has 2 joints, the trace has 3");
@@ -278,6 +281,7 @@ fn trace_streams_into_an_atomic_file_with_the_same_bytes() {
                     tool: &tool,
                     hand: 5.0,
                     line: 2,
+                    servo: None,
                 })
                 .map_err(io::Error::other)?;
         }

@@ -1,4 +1,5 @@
-//! `rpl run FILE [PROGRAM] [--robot R] [--trace T.csv] [--events E.jsonl] [--dt S]`: runs a
+//! `rpl run FILE [PROGRAM] [--robot R] [--trace T.csv] [--events E.jsonl] [--dt S]
+//! [--servo ideal|pid]`: runs a
 //! program on the simulated arm, prints its TYPE output and a one-line summary. Exit status 0
 //! when it ends normally, 1 on a runtime error, 2 for bad usage or a file that does not load.
 
@@ -9,7 +10,7 @@ use super::{Status, eprint_diagnostic};
 use crate::fsutil::write_atomic;
 use crate::interp::{EngineOptions, Finish, Host, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
-use crate::sim::{EventFile, SharedBuffer, TraceFile};
+use crate::sim::{EventFile, ServoMode, SharedBuffer, TraceFile};
 
 /// Steps a run may take before it is stopped as runaway (`rpl::runtime::step_budget`).
 pub const STEP_BUDGET: u64 = 50_000_000;
@@ -32,6 +33,19 @@ pub struct Args {
     /// Control period, seconds
     #[arg(long, default_value_t = 0.004)]
     pub dt: f64,
+    /// How the joints follow the plan: `ideal` (exactly) or `pid` (the joint servos of the
+    /// robot file; the trace gains the measured joints m1..mn and the errors e1..en)
+    #[arg(long, value_enum, default_value_t = ServoArg::Ideal)]
+    pub servo: ServoArg,
+}
+
+/// `--servo`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ServoArg {
+    /// The arm is exactly at the planned reference
+    Ideal,
+    /// Digital PID joint servos (notes ch. 10)
+    Pid,
 }
 
 /// TYPE on stdout, PROMPT from stdin.
@@ -96,10 +110,22 @@ pub fn run(args: Args) -> Status {
     for warning in &parse.diagnostics {
         eprint_diagnostic(&warning.with_source(&name, &source));
     }
+    let servo = match args.servo {
+        ServoArg::Ideal => ServoMode::Ideal,
+        ServoArg::Pid => ServoMode::Pid,
+    };
+    if let Err(err) = engine.controller_mut().set_servo(servo) {
+        eprint_diagnostic(&err);
+        return Status::BadInput;
+    }
     let trace_buffer = SharedBuffer::default();
     let events_buffer = SharedBuffer::default();
     if args.trace.is_some() {
-        match TraceFile::new(trace_buffer.clone(), joints) {
+        let sink = match servo {
+            ServoMode::Ideal => TraceFile::new(trace_buffer.clone(), joints),
+            ServoMode::Pid => TraceFile::with_servo_columns(trace_buffer.clone(), joints),
+        };
+        match sink {
             Ok(sink) => engine.controller_mut().set_trace_sink(Box::new(sink)),
             Err(err) => {
                 eprint_diagnostic(&err);

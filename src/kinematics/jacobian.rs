@@ -165,6 +165,7 @@ mod tests {
             limits: [-180.0, 180.0],
             max_velocity: 100.0,
             max_acceleration: 100.0,
+            servo: None,
         }
     }
 

@@ -14,7 +14,7 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 use super::error::{RobotFileError, RobotSource};
-use super::{DhConvention, Joint, JointKind, Robot};
+use super::{DhConvention, Joint, JointKind, Robot, ServoParams};
 use crate::geometry::{Pose, rpy};
 
 /// Maximum joint velocity of a revolute joint whose file omits `max_velocity`, deg/s.
@@ -49,6 +49,16 @@ const JOINT_KEYS: &[&str] = &[
     "limits",
     "max_velocity",
     "max_acceleration",
+    "servo",
+];
+const SERVO_KEYS: &[&str] = &[
+    "inertia",
+    "damping",
+    "kp",
+    "ki",
+    "kd",
+    "gravity",
+    "encoder_counts",
 ];
 
 /// What a key means, as a help line.
@@ -83,6 +93,24 @@ fn meaning(key: &str) -> &'static str {
         }
         "max_acceleration" => {
             "`max_acceleration` is the maximum joint acceleration, deg/s² or mm/s²"
+        }
+        "servo" => {
+            "`servo` is the joint's servo: a table with `inertia`, `damping`, `kp`, `ki`, `kd`, `gravity`, `encoder_counts` (all optional)"
+        }
+        "inertia" => {
+            "`inertia` is the effective inertia J at the joint, kg·m² (revolute) or kg (prismatic), above 0"
+        }
+        "damping" => {
+            "`damping` is the effective viscous damping B at the joint, N·m·s/rad or N·s/m, 0 or more"
+        }
+        "kp" | "ki" | "kd" => {
+            "`kp`, `ki`, `kd` are the PID gains (N·m/rad, N·m/(rad·s), N·m·s/rad; per metre for a prismatic joint): give all three, or none for the pole-placement defaults"
+        }
+        "gravity" => {
+            "`gravity` is a constant disturbance torque on the joint, N·m (revolute) or N (prismatic)"
+        }
+        "encoder_counts" => {
+            "`encoder_counts` is the encoder resolution: counts per joint revolution (revolute) or per mm (prismatic), a positive integer"
         }
         _ => "not a robot-file key",
     }
@@ -508,6 +536,10 @@ impl Ctx<'_> {
             Some((_, v)) => self.positive("max_acceleration", &label("max_acceleration"), v)?,
             None => default_acceleration,
         };
+        let servo = match entry(table, "servo") {
+            Some((_, v)) => Some(self.servo(number, kind, v)?),
+            None => None,
+        };
         Ok(Joint {
             kind,
             a,
@@ -517,7 +549,122 @@ impl Ctx<'_> {
             limits: [limits[0], limits[1]],
             max_velocity,
             max_acceleration,
+            servo,
         })
+    }
+
+    /// `[joints.servo]`: every key optional. Inertia and damping default to the nominal model;
+    /// the gains are given all three together or not at all (then by pole placement from J
+    /// and B); the loop they give must be stable.
+    fn servo(
+        &self,
+        number: usize,
+        kind: JointKind,
+        value: &Value<'_>,
+    ) -> Result<ServoParams, RobotFileError> {
+        let Some(table) = value.get_ref().as_table() else {
+            return Err(self.wrong_type(
+                "servo",
+                &format!("`servo` of joint {number}"),
+                "a table",
+                value,
+            ));
+        };
+        self.check_keys(table, SERVO_KEYS, &format!("the servo of joint {number}"))?;
+        let label = |key: &str| format!("`{key}` of the servo of joint {number}");
+        let nominal = ServoParams::nominal(kind);
+        let inertia = match entry(table, "inertia") {
+            Some((_, v)) => self.positive("inertia", &label("inertia"), v)?,
+            None => nominal.inertia,
+        };
+        let damping = match entry(table, "damping") {
+            Some((_, v)) => self.non_negative("damping", &label("damping"), v)?,
+            None => nominal.damping,
+        };
+        let mut params = ServoParams::pole_placement(inertia, damping);
+        let gains: Vec<_> = ["kp", "ki", "kd"]
+            .iter()
+            .map(|key| entry(table, key))
+            .collect();
+        let given = gains.iter().filter(|g| g.is_some()).count();
+        if given > 0 && given < 3 {
+            // Point at the first gain given: the others are missing beside it.
+            if let Some((key, (key_span, _))) = ["kp", "ki", "kd"]
+                .iter()
+                .zip(&gains)
+                .find_map(|(key, g)| g.as_ref().map(|g| (*key, g)))
+            {
+                return Err(self.invalid(
+                    key,
+                    &label(key),
+                    "give kp, ki and kd together, or none of them for the pole-placement defaults"
+                        .to_owned(),
+                    key_span.clone(),
+                ));
+            }
+        }
+        if let [Some((_, kp)), Some((_, ki)), Some((_, kd))] = gains.as_slice() {
+            params.kp = self.positive("kp", &label("kp"), kp)?;
+            params.ki = self.non_negative("ki", &label("ki"), ki)?;
+            params.kd = self.non_negative("kd", &label("kd"), kd)?;
+            if !params.is_stable() {
+                return Err(self.invalid(
+                    "kp",
+                    &format!("gains of the servo of joint {number}"),
+                    format!(
+                        "the loop is unstable: (B + kd)·kp = {} must exceed J·ki = {} (Routh–Hurwitz)",
+                        (damping + params.kd) * params.kp,
+                        inertia * params.ki
+                    ),
+                    value.span(),
+                ));
+            }
+        }
+        if let Some((_, v)) = entry(table, "gravity") {
+            params.gravity = self.number("gravity", &label("gravity"), v)?;
+        }
+        if let Some((_, v)) = entry(table, "encoder_counts") {
+            params.encoder_counts =
+                Some(self.count("encoder_counts", &label("encoder_counts"), v)?);
+        }
+        Ok(params)
+    }
+
+    fn non_negative(
+        &self,
+        key: &str,
+        label: &str,
+        value: &Value<'_>,
+    ) -> Result<f64, RobotFileError> {
+        let n = self.number(key, label, value)?;
+        if n >= 0.0 {
+            Ok(n)
+        } else {
+            Err(self.invalid(
+                key,
+                label,
+                format!("must be 0 or more, found {n}"),
+                value.span(),
+            ))
+        }
+    }
+
+    /// A positive whole number.
+    fn count(&self, key: &str, label: &str, value: &Value<'_>) -> Result<u64, RobotFileError> {
+        let DeValue::Integer(_) = value.get_ref() else {
+            return Err(self.wrong_type(key, label, "an integer", value));
+        };
+        let n = self.number(key, label, value)?;
+        if n >= 1.0 {
+            Ok(n as u64)
+        } else {
+            Err(self.invalid(
+                key,
+                label,
+                format!("must be a positive integer, found {n}"),
+                value.span(),
+            ))
+        }
     }
 }
 

@@ -11,6 +11,9 @@
 //! `max_tool_speed` (mm/s meant by `SPEED 100` on straight lines, default 500); a joint without
 //! `max_velocity` / `max_acceleration` gets 180 deg/s and 720 deg/s² (revolute) or 500 mm/s and
 //! 2000 mm/s² (prismatic). Unknown keys are errors.
+//!
+//! A joint may also give its servo (`[joints.servo]`, see [`ServoParams`]): the linear joint
+//! model of the notes' chapter 10 and the PID gains the `--servo pid` simulation uses.
 
 use crate::geometry::Pose;
 
@@ -62,12 +65,98 @@ pub struct Joint {
     pub max_velocity: f64,
     /// deg/s² or mm/s².
     pub max_acceleration: f64,
+    /// The joint's servo model and gains (robot file `[joints.servo]`); `None`: the nominal
+    /// model of [`ServoParams::nominal`].
+    pub servo: Option<ServoParams>,
 }
 
 impl Joint {
     /// Whether `value` lies within the joint's limits (inclusive).
     pub fn within_limits(&self, value: f64) -> bool {
         value >= self.limits[0] && value <= self.limits[1]
+    }
+
+    /// The servo model and gains: the file's, or the nominal ones for the joint's kind.
+    pub fn servo_params(&self) -> ServoParams {
+        self.servo
+            .unwrap_or_else(|| ServoParams::nominal(self.kind))
+    }
+}
+
+/// Closed-loop bandwidth of the default gains, rad/s: the triple pole of
+/// [`ServoParams::pole_placement`]. At the 4 ms control period ω·T = 0.1, the pole 1/31 of the
+/// Nyquist frequency π/T = 785 rad/s, where the sampled loop behaves like the continuous one.
+pub const DEFAULT_SERVO_BANDWIDTH: f64 = 25.0;
+
+/// One joint's servo (notes ch. 10): the linear model J·θ̈ + B·θ̇ = τ − g at the joint (the
+/// output of the reduction: J = η²·J_m + J_L and B = η²·B_m + B_L in the notes' eq. 10.13
+/// multiplied through by η), and the gains of the PID law of eq. 10.32 (see `sim::servo`).
+///
+/// Units are SI at the joint, per radian for a revolute joint and per metre for a prismatic
+/// one (the robot's torques and forces are SI, as in the literature the numbers come from):
+/// inertia kg·m² or kg, damping and kd N·m·s/rad or N·s/m, kp N·m/rad or N/m, ki N·m/(rad·s)
+/// or N/(m·s), gravity N·m or N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoParams {
+    /// Effective inertia J at the joint, > 0.
+    pub inertia: f64,
+    /// Effective viscous damping B at the joint, ≥ 0.
+    pub damping: f64,
+    /// Proportional gain, > 0.
+    pub kp: f64,
+    /// Integral gain, ≥ 0 (0: a PD controller).
+    pub ki: f64,
+    /// Derivative gain on the measured velocity (eq. 10.32), ≥ 0.
+    pub kd: f64,
+    /// A constant disturbance torque (the gravity/payload term g_i of eq. 10.30), default 0.
+    pub gravity: f64,
+    /// Encoder counts per joint revolution (revolute) or per millimetre (prismatic); the
+    /// measured position is a whole number of counts. `None`: an exact encoder.
+    pub encoder_counts: Option<u64>,
+}
+
+impl ServoParams {
+    /// The model of a joint whose file gives none: J = 1 kg·m², B = 1 N·m·s/rad (revolute) or
+    /// 10 kg, 100 N·s/m (prismatic), nominal values of a small arm's joint, with the gains of
+    /// [`ServoParams::pole_placement`], no disturbance and an exact encoder.
+    pub fn nominal(kind: JointKind) -> Self {
+        let (inertia, damping) = match kind {
+            JointKind::Revolute => (1.0, 1.0),
+            JointKind::Prismatic => (10.0, 100.0),
+        };
+        Self::pole_placement(inertia, damping)
+    }
+
+    /// Gains that put the three closed-loop poles of the PID loop at s = −ω, ω =
+    /// [`DEFAULT_SERVO_BANDWIDTH`] (critically damped, no oscillation):
+    ///
+    /// with τ = kp·e + ki·∫e − kd·θ̇ on J·θ̈ + B·θ̇ = τ the characteristic polynomial is
+    /// J·s³ + (B + kd)·s² + kp·s + ki; equal to J·(s + ω)³ = J·s³ + 3Jω·s² + 3Jω²·s + Jω³ it
+    /// gives kp = 3Jω², ki = Jω³, kd = 3Jω − B (0 when the plant's own damping exceeds 3Jω).
+    pub fn pole_placement(inertia: f64, damping: f64) -> Self {
+        let omega = DEFAULT_SERVO_BANDWIDTH;
+        ServoParams {
+            inertia,
+            damping,
+            kp: 3.0 * inertia * omega * omega,
+            ki: inertia * omega.powi(3),
+            kd: (3.0 * inertia * omega - damping).max(0.0),
+            gravity: 0.0,
+            encoder_counts: None,
+        }
+    }
+
+    /// Whether the continuous closed loop is stable (Routh–Hurwitz on J·s³ + (B + kd)·s² +
+    /// kp·s + ki: every coefficient positive and (B + kd)·kp > J·ki; with ki = 0, B + kd > 0).
+    pub fn is_stable(&self) -> bool {
+        let damping = self.damping + self.kd;
+        if self.ki == 0.0 {
+            return self.inertia > 0.0 && self.kp > 0.0 && damping > 0.0;
+        }
+        self.inertia > 0.0
+            && self.kp > 0.0
+            && self.ki > 0.0
+            && damping * self.kp > self.inertia * self.ki
     }
 }
 

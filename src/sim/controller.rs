@@ -17,16 +17,29 @@
 //! so inverse kinematics of a location solves `robot.base⁻¹ · BASE⁻¹ · loc · TOOL⁻¹ ·
 //! robot.tool⁻¹` for the chain, and `HERE` (and the trace's x..roll) is the tool point with the
 //! current TOOL. Precision points are joint values and bypass both.
+//!
+//! # Servo
+//!
+//! By default the arm is exactly at the planned reference every period. With
+//! [`Controller::set_servo`]`(ServoMode::Pid)` the joints follow it through their servos
+//! (`sim::servo`): [`Controller::joints`] and the trace's `j1..jn`/pose stay the reference (the
+//! set-point the next motion is planned from), `HERE` is the pose of the encoder readings
+//! ([`Controller::measured_joints`]), as V+'s HERE reads the encoders, and a motion ends only
+//! when every joint has settled at its target within the FINE (or COARSE) tolerance.
 
 use crate::cell::{Cell, ScriptedInput};
 use crate::geometry::Pose;
 use crate::kinematics::{ConfigRequest, configuration, forward};
 use crate::robot::Robot;
 use crate::sim::gripper::{GripCommand, Gripper, GripperOptions};
+use crate::sim::servo::{Servo, ServoError};
 use crate::sim::signals::Signals;
 use crate::sim::sink::{EventSink, NullSink, TraceSink};
 use crate::sim::timescale::TimeScale;
-use crate::sim::{Event, EventKind, OutputError, TraceSample};
+use crate::sim::{Event, EventKind, OutputError, ServoColumns, TraceSample};
+mod servoed;
+use servoed::Settling;
+
 use crate::trajectory::{
     MotionKind, MotionRequest, PlanError, PlanOptions, Samples, SpeedSetting, Trajectory, plan,
 };
@@ -192,6 +205,14 @@ pub struct Controller {
     /// Scripted input events, in time order, and how many have been applied.
     input_script: Vec<ScriptedInput>,
     inputs_applied: usize,
+    /// The joint servos (`None`: the ideal servo, the arm at the reference).
+    servo: Option<Servo>,
+    /// The pose of the measured joints, when servoed.
+    measured_pose: Option<Pose>,
+    /// A motion whose reference has ended, waiting for the joints to settle.
+    settling: Option<Settling>,
+    /// The first servo failure of the run.
+    servo_fault: Option<ServoError>,
 }
 
 impl Controller {
@@ -221,6 +242,10 @@ impl Controller {
             cell: Cell::empty(),
             input_script: Vec::new(),
             inputs_applied: 0,
+            servo: None,
+            measured_pose: None,
+            settling: None,
+            servo_fault: None,
         }
     }
 
@@ -279,9 +304,10 @@ impl Controller {
         &self.joints
     }
 
-    /// Current tool pose in the world (with TOOL and BASE): `HERE`.
+    /// Current tool pose in the world (with TOOL and BASE): `HERE`; servoed, the pose of the
+    /// measured joints.
     pub fn here(&self) -> Pose {
-        self.tool_pose
+        self.measured_pose.unwrap_or(self.tool_pose)
     }
 
     /// The pose of joint values `q` with the current TOOL and BASE.
@@ -293,7 +319,12 @@ impl Controller {
     pub fn set_joints(&mut self, q: Vec<f64>) {
         self.active = None;
         self.tool_pose = forward(&self.effective, &q);
+        if let Some(servo) = &mut self.servo {
+            servo.reset(&q);
+            self.settling = None;
+        }
         self.joints = q;
+        self.update_measured_pose();
     }
 
     /// Motion settings.
@@ -332,6 +363,7 @@ impl Controller {
         self.effective.base = self.base_setting * self.robot.base;
         self.effective.tool = self.robot.tool * self.tool_setting;
         self.tool_pose = forward(&self.effective, &self.joints);
+        self.update_measured_pose();
     }
 
     /// The gripper.
@@ -421,7 +453,7 @@ impl Controller {
 
     /// Whether a motion is in progress.
     pub fn is_moving(&self) -> bool {
-        self.active.is_some()
+        self.active.is_some() || self.settling.is_some()
     }
 
     /// Whether the arm or the jaws are moving.
@@ -431,7 +463,10 @@ impl Controller {
 
     /// The source line of the motion in progress.
     pub fn motion_line(&self) -> Option<u32> {
-        self.active.as_ref().map(|m| m.line)
+        self.active
+            .as_ref()
+            .map(|m| m.line)
+            .or(self.settling.map(|s| s.line))
     }
 
     /// Records an event at the current time.
@@ -455,6 +490,10 @@ impl Controller {
             tool: &self.tool_pose,
             hand: self.gripper.opening(),
             line,
+            servo: self.servo.as_ref().map(|servo| ServoColumns {
+                measured: servo.measured(),
+                error: servo.errors(),
+            }),
         };
         if let Err(err) = self.trace.sample(&sample) {
             self.output_error.get_or_insert(err);
@@ -553,6 +592,9 @@ impl Controller {
             match active.step(monitor, dt) {
                 Some((sample, last)) => {
                     active.elapsed = sample.t;
+                    if let Some(servo) = &mut self.servo {
+                        servo.set_next_reference(&sample.q, &sample.qd, &sample.qdd);
+                    }
                     self.joints = sample.q;
                     let previous = self.tool_pose.translation.vector;
                     self.tool_pose = sample.tool_pose;
@@ -564,6 +606,7 @@ impl Controller {
                 None => finished = true,
             }
         }
+        finished = self.servo_period(finished);
         let motion_line = self.motion_line();
         if self.gripper.tick(dt) {
             self.grip_event(motion_line.unwrap_or(line));

@@ -5,7 +5,7 @@ pub mod events;
 pub mod trace;
 
 pub use events::{Event, EventKind, EventWriter};
-pub use trace::{TraceSample, TraceWriter};
+pub use trace::{ServoColumns, TraceSample, TraceWriter};
 
 use miette::Diagnostic;
 use thiserror::Error;
@@ -193,12 +193,14 @@ fn push_fixed6_slow(out: &mut String, x: f64) {
 
 pub mod controller;
 pub mod gripper;
+pub mod servo;
 pub mod signals;
 pub mod sink;
 mod timescale;
 
 pub use controller::{Controller, ControllerOptions, MotionError, MotionSettings};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
+pub use servo::{JointServo, Servo, ServoError, ServoMode};
 pub use signals::{SignalKind, Signals, signal_kind};
 pub use sink::{EventFile, EventSink, NullSink, SharedBuffer, TraceFile, TraceSink};
 

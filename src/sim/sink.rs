@@ -62,6 +62,13 @@ impl<W: Write> TraceFile<W> {
             writer: Some(TraceWriter::new(out, joints)?),
         })
     }
+
+    /// A trace with the servo columns `m1..mn,e1..en` (`--servo pid`).
+    pub fn with_servo_columns(out: W, joints: usize) -> Result<Self, OutputError> {
+        Ok(TraceFile {
+            writer: Some(TraceWriter::with_servo_columns(out, joints)?),
+        })
+    }
 }
 
 impl<W: Write> TraceSink for TraceFile<W> {

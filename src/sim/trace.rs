@@ -24,6 +24,17 @@ pub struct TraceSample<'a> {
     pub hand: f64,
     /// The source line the sample belongs to; 0 when there is none.
     pub line: u32,
+    /// Under `--servo pid`: the measured joints and the tracking errors.
+    pub servo: Option<ServoColumns<'a>>,
+}
+
+/// The extra columns of a servoed run.
+#[derive(Debug, Clone, Copy)]
+pub struct ServoColumns<'a> {
+    /// Encoder readings, deg or mm.
+    pub measured: &'a [f64],
+    /// Reference − measured, deg or mm.
+    pub error: &'a [f64],
 }
 
 /// Writes a trace to any writer, buffered.
@@ -32,6 +43,15 @@ pub struct TraceWriter<W: Write> {
     joints: usize,
     /// One row's bytes, reused: a row goes to `out` whole or not at all.
     row: Vec<u8>,
+    /// Whether rows carry the servo columns `m1..mn,e1..en`.
+    servo_columns: bool,
+}
+
+/// The servo columns' header, `m1,..,mn,e1,..,en`, without a leading comma.
+pub fn servo_header(joints: usize) -> String {
+    let measured = (1..=joints).map(|i| format!("m{i}"));
+    let errors = (1..=joints).map(|i| format!("e{i}"));
+    measured.chain(errors).collect::<Vec<_>>().join(",")
 }
 
 /// The header row for a robot with `joints` joints, without the line break.
@@ -53,8 +73,22 @@ impl<W: Write> TraceWriter<W> {
             out: BufWriter::with_capacity(64 * 1024, out),
             joints,
             row: Vec::with_capacity(256),
+            servo_columns: false,
         };
         let head = header(joints);
+        writer.write_line(head.as_bytes())?;
+        Ok(writer)
+    }
+
+    /// A trace with the servo columns after the spec's (see the module documentation).
+    pub fn with_servo_columns(out: W, joints: usize) -> Result<Self, OutputError> {
+        let mut writer = TraceWriter {
+            out: BufWriter::with_capacity(64 * 1024, out),
+            joints,
+            row: Vec::with_capacity(512),
+            servo_columns: true,
+        };
+        let head = format!("{},{}", header(joints), servo_header(joints));
         writer.write_line(head.as_bytes())?;
         Ok(writer)
     }
@@ -99,9 +133,40 @@ impl<W: Write> TraceWriter<W> {
         push(&mut row, &|| "hand".into(), sample.hand, false)?;
         row.push(b',');
         push_decimal(&mut row, sample.line);
+        if self.servo_columns {
+            self.push_servo_columns(&mut row, sample.servo)?;
+        }
         let result = self.write_line(&row);
         self.row = row;
         result
+    }
+
+    fn push_servo_columns(
+        &self,
+        row: &mut Vec<u8>,
+        servo: Option<ServoColumns<'_>>,
+    ) -> Result<(), OutputError> {
+        let found = servo.map_or(0, |s| s.measured.len().min(s.error.len()));
+        let Some(servo) = servo.filter(|_| found == self.joints) else {
+            return Err(OutputError::JointCount {
+                expected: self.joints,
+                found,
+            });
+        };
+        for (prefix, values) in [("m", servo.measured), ("e", servo.error)] {
+            for (i, &x) in values.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(OutputError::NotFinite {
+                        what: "trace",
+                        field: format!("{prefix}{}", i + 1),
+                        value: x,
+                    });
+                }
+                row.push(b',');
+                push_fixed6_bytes(row, x);
+            }
+        }
+        Ok(())
     }
 
     /// Flushes the buffer and returns the writer.

@@ -18,6 +18,7 @@ pub fn revolute(a: f64, alpha: f64, d: f64, limits: [f64; 2], v: f64, acc: f64) 
         limits,
         max_velocity: v,
         max_acceleration: acc,
+        servo: None,
     }
 }
 

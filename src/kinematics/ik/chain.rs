@@ -147,6 +147,7 @@ mod tests {
             limits: [-360.0, 360.0],
             max_velocity: 1.0,
             max_acceleration: 1.0,
+            servo: None,
         };
         let robot = Robot {
             name: "m".into(),

@@ -1,0 +1,114 @@
+//! The controller's side of the joint servo (`sim::servo`): choosing it, reading the measured
+//! joints, and the settling of a motion at its target.
+
+use super::Controller;
+use crate::kinematics::forward;
+use crate::sim::EventKind;
+use crate::sim::servo::{
+    COARSE_TOLERANCE, FINE_TOLERANCE, SETTLE_TIMEOUT, Servo, ServoError, ServoMode,
+};
+
+/// A motion's reference has ended; the joints are settling.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Settling {
+    pub(super) line: u32,
+    pub(super) periods: u64,
+}
+
+impl Controller {
+    /// Chooses how the joints follow the reference (before a run; the ideal servo by
+    /// default). `Pid` builds the robot's joint servos at rest at the current joints; fails
+    /// when a joint's loop is unstable at the control period.
+    pub fn set_servo(&mut self, mode: ServoMode) -> Result<(), ServoError> {
+        self.settling = None;
+        match mode {
+            ServoMode::Ideal => {
+                self.servo = None;
+                self.measured_pose = None;
+            }
+            ServoMode::Pid => {
+                self.servo = Some(Servo::new(&self.robot, self.dt(), &self.joints)?);
+                self.update_measured_pose();
+            }
+        }
+        Ok(())
+    }
+
+    /// The joint servos, when servoed.
+    pub fn servo(&self) -> Option<&Servo> {
+        self.servo.as_ref()
+    }
+
+    /// The joint servos, to change (tests: disturbances, feedforward).
+    pub fn servo_mut(&mut self) -> Option<&mut Servo> {
+        self.servo.as_mut()
+    }
+
+    /// The joints as the encoders read them: the reference under the ideal servo.
+    pub fn measured_joints(&self) -> &[f64] {
+        match &self.servo {
+            Some(servo) => servo.measured(),
+            None => &self.joints,
+        }
+    }
+
+    /// The first servo failure of the run (a motion that did not settle), taken.
+    pub fn take_servo_fault(&mut self) -> Option<ServoError> {
+        self.servo_fault.take()
+    }
+
+    pub(super) fn update_measured_pose(&mut self) {
+        self.measured_pose = self
+            .servo
+            .as_ref()
+            .map(|servo| forward(&self.effective, servo.measured()));
+    }
+
+    /// One servo period (after the reference of the period is applied): the joints move; a
+    /// motion whose reference `ended` waits until they settle. Returns whether the motion in
+    /// progress ends this period.
+    pub(super) fn servo_period(&mut self, ended: bool) -> bool {
+        let Some(servo) = &mut self.servo else {
+            return ended;
+        };
+        servo.step();
+        let tolerance = if self.settings.fine {
+            FINE_TOLERANCE
+        } else {
+            COARSE_TOLERANCE
+        };
+        let settled = servo.settled(tolerance);
+        let worst = servo.worst(tolerance);
+        self.update_measured_pose();
+        if ended && !settled {
+            let line = self.motion_line().unwrap_or(0);
+            self.settling = Some(Settling { line, periods: 0 });
+            return true;
+        }
+        if let Some(settling) = &mut self.settling {
+            settling.periods += 1;
+            let line = settling.line;
+            if settled {
+                self.settling = None;
+            } else if settling.periods as f64 * self.options.plan.dt >= SETTLE_TIMEOUT {
+                self.settling = None;
+                let (joint, error, tolerance) = worst;
+                let fault = ServoError::NotSettled {
+                    joint,
+                    error,
+                    tolerance,
+                    timeout: SETTLE_TIMEOUT,
+                };
+                self.record(
+                    line,
+                    EventKind::Error {
+                        code: "rpl::sim::servo_not_settled".to_string(),
+                        message: fault.to_string(),
+                    },
+                );
+                self.servo_fault.get_or_insert(fault);
+            }
+        }
+        ended
+    }
+}
