@@ -461,3 +461,120 @@ impl Servo {
             .unwrap_or((0, 0.0, tolerance))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A joint with no feedback and no feedforward, pushed by the constant torque `torque`
+    /// (a negative `gravity`).
+    fn pushed(inertia: f64, damping: f64, torque: f64) -> JointServo {
+        let params = ServoParams {
+            inertia,
+            damping,
+            kp: 0.0,
+            ki: 0.0,
+            kd: 0.0,
+            gravity: -torque,
+            encoder_counts: None,
+        };
+        let mut servo = JointServo::new(params, JointKind::Revolute, 0.004, 0.0);
+        servo.set_feedforward(false);
+        servo
+    }
+
+    #[test]
+    fn the_undamped_plant_moves_exactly_as_constant_acceleration() {
+        // J = 4, τ = 2: θ'' = 0.5 rad/s²; after 1 s θ' = 0.5 rad/s = 28.647890 deg/s and
+        // θ = 0.25 rad = 14.323945 deg, whatever the number of periods.
+        let mut servo = pushed(4.0, 0.0, 2.0);
+        for _ in 0..250 {
+            servo.step();
+        }
+        assert!((servo.velocity() - 0.5f64.to_degrees()).abs() < 1e-9);
+        assert!((servo.position() - 0.25f64.to_degrees()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_damped_plant_follows_its_exponential_solution() {
+        // J = 2, B = 4, τ = 8 from rest: θ' = (τ/B)(1 − e^{−Bt/J}) = 2(1 − e^{−2t}),
+        // θ = (τ/B)(t − (J/B)(1 − e^{−Bt/J})) = 2t − (1 − e^{−2t}). At t = 1 s:
+        // θ' = 2(1 − 0.135335) = 1.729329 rad/s, θ = 2 − 0.864665 = 1.135335 rad.
+        let mut servo = pushed(2.0, 4.0, 8.0);
+        for _ in 0..250 {
+            servo.step();
+        }
+        let decay = (-2.0f64).exp();
+        assert!((servo.velocity().to_radians() - 2.0 * (1.0 - decay)).abs() < 1e-12);
+        assert!((servo.position().to_radians() - (2.0 - (1.0 - decay))).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_prismatic_joint_works_in_millimetres() {
+        // m = 10 kg, no damping, 5 N: 0.5 m/s² → after 0.4 s (100 periods) 0.04 m = 40 mm.
+        let params = ServoParams {
+            inertia: 10.0,
+            damping: 0.0,
+            kp: 0.0,
+            ki: 0.0,
+            kd: 0.0,
+            gravity: -5.0,
+            encoder_counts: None,
+        };
+        let mut servo = JointServo::new(params, JointKind::Prismatic, 0.004, 100.0);
+        servo.set_feedforward(false);
+        for _ in 0..100 {
+            servo.step();
+        }
+        assert!((servo.position() - 140.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn feedforward_alone_tracks_a_constant_acceleration_reference_exactly() {
+        // With θ'' = a held, the feedforward torque J·a + B·θ'_ref on the exact plant keeps
+        // the joint on the parabola when it starts on it — except for the damping term, which
+        // uses the reference velocity at the sample instant: so B = 0 here, and the error
+        // stays at rounding level.
+        let params = ServoParams {
+            kp: 0.0,
+            ki: 0.0,
+            kd: 0.0,
+            damping: 0.0,
+            ..ServoParams::nominal(JointKind::Revolute)
+        };
+        let mut servo = JointServo::new(params, JointKind::Revolute, 0.004, 0.0);
+        let a = 100.0;
+        for k in 0..200 {
+            let t = k as f64 * 0.004;
+            servo.set_reference(Reference {
+                q: 0.5 * a * t * t,
+                qd: a * t,
+                qdd: a,
+            });
+            servo.step();
+            let t = t + 0.004;
+            assert!((servo.position() - 0.5 * a * t * t).abs() < 1e-9, "k = {k}");
+        }
+    }
+
+    #[test]
+    fn a_servo_holds_its_reference_at_rest_without_a_new_one() {
+        let robot = crate::robot::builtin_robot("planar3").unwrap();
+        let q = robot.ready.clone();
+        let mut servo = Servo::new(&robot, 0.004, &q).unwrap();
+        let target: Vec<f64> = q.iter().map(|v| v + 1.0).collect();
+        let zeros = vec![0.0; q.len()];
+        servo.set_next_reference(&target, &zeros, &zeros);
+        servo.step();
+        // The first period moved under the old reference (at rest: no torque, no motion).
+        assert_eq!(servo.measured(), q.as_slice());
+        assert_eq!(servo.errors(), vec![1.0; q.len()].as_slice());
+        for _ in 0..500 {
+            servo.step();
+        }
+        assert!(servo.settled(FINE_TOLERANCE));
+        for (m, t) in servo.measured().iter().zip(&target) {
+            assert!((m - t).abs() < 1e-6);
+        }
+    }
+}
