@@ -207,8 +207,6 @@ pub struct Controller {
     inputs_applied: usize,
     /// The joint servos (`None`: the ideal servo, the arm at the reference).
     servo: Option<Servo>,
-    /// The pose of the measured joints, when servoed.
-    measured_pose: Option<Pose>,
     /// A motion whose reference has ended, waiting for the joints to settle.
     settling: Option<Settling>,
     /// The first servo failure of the run.
@@ -243,7 +241,6 @@ impl Controller {
             input_script: Vec::new(),
             inputs_applied: 0,
             servo: None,
-            measured_pose: None,
             settling: None,
             servo_fault: None,
         }
@@ -307,7 +304,11 @@ impl Controller {
     /// Current tool pose in the world (with TOOL and BASE): `HERE`; servoed, the pose of the
     /// measured joints.
     pub fn here(&self) -> Pose {
-        self.measured_pose.unwrap_or(self.tool_pose)
+        match &self.servo {
+            // Computed when asked: HERE is read far less often than once a period.
+            Some(servo) => forward(&self.effective, servo.measured()),
+            None => self.tool_pose,
+        }
     }
 
     /// The pose of joint values `q` with the current TOOL and BASE.
@@ -324,7 +325,6 @@ impl Controller {
             self.settling = None;
         }
         self.joints = q;
-        self.update_measured_pose();
     }
 
     /// Motion settings.
@@ -363,7 +363,6 @@ impl Controller {
         self.effective.base = self.base_setting * self.robot.base;
         self.effective.tool = self.robot.tool * self.tool_setting;
         self.tool_pose = forward(&self.effective, &self.joints);
-        self.update_measured_pose();
     }
 
     /// The gripper.

@@ -2,7 +2,6 @@
 //! joints, and the settling of a motion at its target.
 
 use super::Controller;
-use crate::kinematics::forward;
 use crate::sim::EventKind;
 use crate::sim::servo::{
     COARSE_TOLERANCE, FINE_TOLERANCE, SETTLE_TIMEOUT, Servo, ServoError, ServoMode,
@@ -24,11 +23,9 @@ impl Controller {
         match mode {
             ServoMode::Ideal => {
                 self.servo = None;
-                self.measured_pose = None;
             }
             ServoMode::Pid => {
                 self.servo = Some(Servo::new(&self.robot, self.dt(), &self.joints)?);
-                self.update_measured_pose();
             }
         }
         Ok(())
@@ -57,13 +54,6 @@ impl Controller {
         self.servo_fault.take()
     }
 
-    pub(super) fn update_measured_pose(&mut self) {
-        self.measured_pose = self
-            .servo
-            .as_ref()
-            .map(|servo| forward(&self.effective, servo.measured()));
-    }
-
     /// One servo period (after the reference of the period is applied): the joints move; a
     /// motion whose reference `ended` waits until they settle. Returns whether the motion in
     /// progress ends this period.
@@ -79,7 +69,6 @@ impl Controller {
         };
         let settled = servo.settled(tolerance);
         let worst = servo.worst(tolerance);
-        self.update_measured_pose();
         if ended && !settled {
             let line = self.motion_line().unwrap_or(0);
             self.settling = Some(Settling { line, periods: 0 });
