@@ -547,6 +547,7 @@ impl Controller {
             self.grip_now(command, line);
         }
         let clock = TimeScale::new(self.settings.monitor_speed);
+        self.servo_motion_start(&trajectory);
         self.active = ActiveMotion::new(trajectory, line, clock);
         Ok(())
     }

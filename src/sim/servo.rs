@@ -406,6 +406,15 @@ impl Servo {
         );
     }
 
+    /// Sets the velocity and acceleration of the current reference (a motion starting from the
+    /// held position), keeping its position.
+    pub fn set_reference_rates(&mut self, qd: &[f64], qdd: &[f64]) {
+        for ((joint, &qd), &qdd) in self.joints.iter_mut().zip(qd).zip(qdd) {
+            joint.reference.qd = qd;
+            joint.reference.qdd = qdd;
+        }
+    }
+
     /// One control period: every joint moves under the torque computed from the current
     /// reference; then the reference becomes the one set by
     /// [`Servo::set_next_reference`], or, without one, the current position held at rest.

@@ -6,6 +6,7 @@ use crate::sim::EventKind;
 use crate::sim::servo::{
     COARSE_TOLERANCE, FINE_TOLERANCE, SETTLE_TIMEOUT, Servo, ServoError, ServoMode,
 };
+use crate::trajectory::Trajectory;
 
 /// A motion's reference has ended; the joints are settling.
 #[derive(Debug, Clone, Copy)]
@@ -52,6 +53,15 @@ impl Controller {
     /// The first servo failure of the run (a motion that did not settle), taken.
     pub fn take_servo_fault(&mut self) -> Option<ServoError> {
         self.servo_fault.take()
+    }
+
+    /// A motion starts: the servo's first period tracks the trajectory's t = 0 state (its
+    /// acceleration, fed forward), not the at-rest hold, so the joints leave with the plan.
+    pub(super) fn servo_motion_start(&mut self, trajectory: &Trajectory) {
+        if let Some(servo) = &mut self.servo {
+            let start = trajectory.sample_at(0.0);
+            servo.set_reference_rates(&start.qd, &start.qdd);
+        }
     }
 
     /// One servo period (after the reference of the period is applied): the joints move; a
