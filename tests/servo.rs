@@ -518,3 +518,30 @@ fn rpl_run_takes_the_servo_flag() {
     assert_eq!(output.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn ideal_runs_write_the_golden_trace_byte_for_byte() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let golden = std::fs::read(format!("{root}/programs/square.golden.csv")).unwrap();
+    let dir = std::env::temp_dir().join(format!("rpl-servo-ideal-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for servo in [None, Some("ideal")] {
+        let trace = dir.join("square.csv");
+        let mut command = Command::new(env!("CARGO_BIN_EXE_rpl"));
+        command
+            .arg("run")
+            .arg(format!("{root}/programs/square.rpl"))
+            .arg("--trace")
+            .arg(&trace);
+        if let Some(servo) = servo {
+            command.args(["--servo", servo]);
+        }
+        let output = command.output().unwrap();
+        assert!(output.status.success(), "{output:?}");
+        assert!(
+            std::fs::read(&trace).unwrap() == golden,
+            "--servo {servo:?}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
