@@ -35,8 +35,8 @@
 //! # Integration
 //!
 //! With the torque constant over a period the plant's motion over the period is exact: the
-//! zero-order-hold discretisation x_{k+1} = Φ·x_k + Γ·(τ_k − g), Φ and Γ from the matrix
-//! exponential of the augmented system (computed once per joint with nalgebra). No sub-step and
+//! zero-order-hold discretisation x_{k+1} = Φ·x_k + Γ·(τ_k − g), Φ and Γ the matrix exponential
+//! of the augmented system, in closed form (computed once per joint). No sub-step and
 //! no integration error: the only approximation is the controller's own sampling, as in a real
 //! digital servo. The loop's stability at T is checked when the servo is built (the spectral
 //! radius of the sampled closed loop, [`JointServo::spectral_radius`]).
@@ -165,21 +165,7 @@ impl JointServo {
             JointKind::Revolute => 360.0 / n as f64,
             JointKind::Prismatic => 1.0 / n as f64,
         });
-        // exp([[A, b], [0, 0]]·T) = [[Φ, Γ], [0, 1]] for ẋ = A·x + b·u, x = (θ, θ̇), u held.
-        let augmented = Matrix3::new(
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            -params.damping / params.inertia,
-            1.0 / params.inertia,
-            0.0,
-            0.0,
-            0.0,
-        ) * dt;
-        let exp = augmented.exp();
-        let phi = exp.fixed_view::<2, 2>(0, 0).into_owned();
-        let gamma = exp.fixed_view::<2, 1>(0, 2).into_owned();
+        let (phi, gamma) = hold_discretisation(params.inertia, params.damping, dt);
         let mut servo = JointServo {
             params,
             to_si,
@@ -321,10 +307,43 @@ impl JointServo {
         }
         m[(2, 0)] = -self.dt;
         m[(2, 2)] = 1.0;
-        m.complex_eigenvalues()
-            .iter()
-            .map(|z| z.norm())
-            .fold(0.0, f64::max)
+        if !m.iter().all(|x| x.is_finite()) {
+            return f64::INFINITY;
+        }
+        // A bounded Schur iteration: a loop too ill-conditioned to converge counts as unstable.
+        match nalgebra::Schur::try_new(m, f64::EPSILON, 10_000) {
+            Some(schur) => schur
+                .complex_eigenvalues()
+                .iter()
+                .map(|z| z.norm())
+                .fold(0.0, f64::max),
+            None => f64::INFINITY,
+        }
+    }
+}
+
+/// The plant J·θ̈ + B·θ̇ = u over one period T with u held: x_{k+1} = Φ·x_k + Γ·u_k, x = (θ, θ̇).
+///
+/// The matrix exponential of the augmented system [[A, b], [0, 0]]·T in closed form: with
+/// a = B/J and E = e^{−aT},
+/// Φ = [[1, (1 − E)/a], [0, E]], Γ = [(aT − (1 − E))/(a²·J), (1 − E)/(a·J)],
+/// which tend to [[1, T], [0, 1]] and [T²/(2J), T/J] as a → 0 (no damping). `expm1` keeps 1 − E
+/// exact for small aT; below aT = 10⁻³ the first entry of Γ uses its series
+/// T²/J·(1/2 − x/6 + x²/24 − x³/120), x = aT (the next term is x⁴/720 < 2·10⁻¹⁵ of it).
+fn hold_discretisation(inertia: f64, damping: f64, dt: f64) -> (Matrix2<f64>, Vector2<f64>) {
+    let a = damping / inertia;
+    let x = a * dt;
+    if x < 1e-3 {
+        let decayed = dt * (1.0 - x / 2.0 + x * x / 6.0 - x * x * x / 24.0);
+        let lagged = dt * dt * (0.5 - x / 6.0 + x * x / 24.0 - x * x * x / 120.0);
+        let phi = Matrix2::new(1.0, decayed, 0.0, 1.0 - a * decayed);
+        (phi, Vector2::new(lagged / inertia, decayed / inertia))
+    } else {
+        // a·J = B: dividing by B rather than a²·J keeps extreme models from overflowing.
+        let one_minus_e = -(-x).exp_m1();
+        let phi = Matrix2::new(1.0, one_minus_e / a, 0.0, 1.0 - one_minus_e);
+        let gamma = Vector2::new((x - one_minus_e) / a / damping, one_minus_e / damping);
+        (phi, gamma)
     }
 }
 
@@ -421,15 +440,12 @@ impl Servo {
     pub fn step(&mut self) {
         for (i, joint) in self.joints.iter_mut().enumerate() {
             joint.step();
-            let reference = if self.has_next {
-                self.next[i]
-            } else {
-                Reference {
-                    q: joint.reference.q,
-                    qd: 0.0,
-                    qdd: 0.0,
-                }
-            };
+            let next = self.next.get(i).filter(|_| self.has_next);
+            let reference = next.copied().unwrap_or(Reference {
+                q: joint.reference.q,
+                qd: 0.0,
+                qdd: 0.0,
+            });
             joint.set_reference(reference);
         }
         self.has_next = false;
@@ -564,6 +580,38 @@ mod tests {
             let t = t + 0.004;
             assert!((servo.position() - 0.5 * a * t * t).abs() < 1e-9, "k = {k}");
         }
+    }
+
+    #[test]
+    fn an_extreme_model_is_reported_unstable() {
+        // J = 1e-300 with the nominal gains (kp = 1875, B = 1): a massless damped joint, whose
+        // velocity is u/B within a period, so θ_{k+1} ≈ θ_k − (kp·T/B)·θ_k = θ_k·(1 − 7.5):
+        // divergent. J = 1e-320 makes 1/J overflow: a NaN loop, reported unstable too.
+        for inertia in [1e-300, 1e-320] {
+            let params = ServoParams {
+                inertia,
+                ..ServoParams::nominal(JointKind::Revolute)
+            };
+            let servo = JointServo::new(params, JointKind::Revolute, 0.004, 0.0);
+            let radius = servo.spectral_radius();
+            assert!(!(radius < 1.0), "J = {inertia}: radius {radius}");
+        }
+    }
+
+    #[test]
+    fn the_closed_form_hold_matches_the_undamped_limit() {
+        // a → 0: Φ = [[1, T], [0, 1]], Γ = [T²/(2J), T/J]; a = 1e-12 is on the series branch.
+        // Φ₁₁ = e^{−aT} = 1 − 4e-15 here.
+        let (phi, gamma) = hold_discretisation(2.0, 2e-12, 0.004);
+        assert!((phi - Matrix2::new(1.0, 0.004, 0.0, 1.0)).abs().max() < 1e-12);
+        assert!((gamma - Vector2::new(0.000004, 0.002)).abs().max() < 1e-12);
+        // Both branches agree where they meet (aT = 1e-3 from either side).
+        let (p1, g1) = hold_discretisation(1.0, 0.25 * (1.0 - 1e-13), 0.004);
+        let (p2, g2) = hold_discretisation(1.0, 0.25 * (1.0 + 1e-13), 0.004);
+        assert!(
+            (p1 - p2).abs().max() < 1e-12 && (g1 - g2).abs().max() < 1e-12,
+            "{p1} {p2} {g1} {g2}"
+        );
     }
 
     #[test]
