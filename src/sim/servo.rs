@@ -594,7 +594,7 @@ mod tests {
             };
             let servo = JointServo::new(params, JointKind::Revolute, 0.004, 0.0);
             let radius = servo.spectral_radius();
-            assert!(!(radius < 1.0), "J = {inertia}: radius {radius}");
+            assert!(radius >= 1.0, "J = {inertia}: radius {radius}");
         }
     }
 
