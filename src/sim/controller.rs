@@ -17,6 +17,15 @@
 //! so inverse kinematics of a location solves `robot.base⁻¹ · BASE⁻¹ · loc · TOOL⁻¹ ·
 //! robot.tool⁻¹` for the chain, and `HERE` (and the trace's x..roll) is the tool point with the
 //! current TOOL. Precision points are joint values and bypass both.
+//!
+//! # Servo
+//!
+//! By default the arm is exactly at the planned reference every period. With
+//! [`Controller::set_servo`]`(ServoMode::Pid)` the joints follow it through their servos
+//! (`sim::servo`): [`Controller::joints`] and the trace's `j1..jn`/pose stay the reference (the
+//! set-point the next motion is planned from), `HERE` is the pose of the encoder readings
+//! ([`Controller::measured_joints`]), as V+'s HERE reads the encoders, and a motion ends only
+//! when every joint has settled at its target within the FINE (or COARSE) tolerance.
 
 use crate::cell::world::{Collision, World};
 use crate::cell::{Cell, ScriptedInput};
@@ -24,10 +33,14 @@ use crate::geometry::Pose;
 use crate::kinematics::{ConfigRequest, configuration, forward};
 use crate::robot::Robot;
 use crate::sim::gripper::{GripCommand, Gripper, GripperOptions};
+use crate::sim::servo::{Servo, ServoError};
 use crate::sim::signals::Signals;
 use crate::sim::sink::{EventSink, NullSink, TraceSink};
 use crate::sim::timescale::TimeScale;
-use crate::sim::{Event, EventKind, OutputError, TraceSample};
+use crate::sim::{Event, EventKind, OutputError, ServoColumns, TraceSample};
+mod servoed;
+use servoed::Settling;
+
 use crate::trajectory::{
     MotionKind, MotionRequest, PlanError, PlanOptions, Samples, SpeedSetting, Trajectory, plan,
 };
@@ -202,6 +215,12 @@ pub struct Controller {
     world: World,
     /// A collision the interpreter has not taken yet.
     collision: Option<Collision>,
+    /// The joint servos (`None`: the ideal servo, the arm at the reference).
+    servo: Option<Servo>,
+    /// A motion whose reference has ended, waiting for the joints to settle.
+    settling: Option<Settling>,
+    /// The first servo failure of the run.
+    servo_fault: Option<ServoError>,
 }
 
 impl Controller {
@@ -233,6 +252,9 @@ impl Controller {
             inputs_applied: 0,
             world: World::new(&Cell::empty(), geometry_of(&options.gripper)),
             collision: None,
+            servo: None,
+            settling: None,
+            servo_fault: None,
         }
     }
 
@@ -291,9 +313,14 @@ impl Controller {
         &self.joints
     }
 
-    /// Current tool pose in the world (with TOOL and BASE): `HERE`.
+    /// Current tool pose in the world (with TOOL and BASE): `HERE`; servoed, the pose of the
+    /// measured joints.
     pub fn here(&self) -> Pose {
-        self.tool_pose
+        match &self.servo {
+            // Computed when asked: HERE is read far less often than once a period.
+            Some(servo) => forward(&self.effective, servo.measured()),
+            None => self.tool_pose,
+        }
     }
 
     /// The pose of joint values `q` with the current TOOL and BASE.
@@ -305,6 +332,10 @@ impl Controller {
     pub fn set_joints(&mut self, q: Vec<f64>) {
         self.active = None;
         self.tool_pose = forward(&self.effective, &q);
+        if let Some(servo) = &mut self.servo {
+            servo.reset(&q);
+            self.settling = None;
+        }
         self.joints = q;
     }
 
@@ -448,7 +479,7 @@ impl Controller {
 
     /// Whether a motion is in progress.
     pub fn is_moving(&self) -> bool {
-        self.active.is_some()
+        self.active.is_some() || self.settling.is_some()
     }
 
     /// Whether the arm or the jaws are moving.
@@ -458,7 +489,10 @@ impl Controller {
 
     /// The source line of the motion in progress.
     pub fn motion_line(&self) -> Option<u32> {
-        self.active.as_ref().map(|m| m.line)
+        self.active
+            .as_ref()
+            .map(|m| m.line)
+            .or(self.settling.map(|s| s.line))
     }
 
     /// Records an event at the current time.
@@ -482,6 +516,10 @@ impl Controller {
             tool: &self.tool_pose,
             hand: self.gripper.opening(),
             line,
+            servo: self.servo.as_ref().map(|servo| ServoColumns {
+                measured: servo.measured(),
+                error: servo.errors(),
+            }),
         };
         if let Err(err) = self.trace.sample(&sample) {
             self.output_error.get_or_insert(err);
@@ -536,6 +574,7 @@ impl Controller {
             self.grip_now(command, line);
         }
         let clock = TimeScale::new(self.settings.monitor_speed);
+        self.servo_motion_start(&trajectory);
         self.active = ActiveMotion::new(trajectory, line, clock);
         Ok(())
     }
@@ -580,6 +619,9 @@ impl Controller {
             match active.step(monitor, dt) {
                 Some((sample, last)) => {
                     active.elapsed = sample.t;
+                    if let Some(servo) = &mut self.servo {
+                        servo.set_next_reference(&sample.q, &sample.qd, &sample.qdd);
+                    }
                     self.joints = sample.q;
                     let previous = self.tool_pose.translation.vector;
                     self.tool_pose = sample.tool_pose;
@@ -591,12 +633,15 @@ impl Controller {
                 None => finished = true,
             }
         }
+        finished = self.servo_period(finished);
+        // What touches the cell is the arm where it is: under a servo the measured joints.
+        let tool = self.here();
         let at = self.motion_line().unwrap_or(line);
         let before = self.gripper.opening();
         let mut rested = self.gripper.tick(dt);
         let after = self.gripper.opening();
         if after < before
-            && let Some(width) = self.world.try_grip(&self.tool_pose, before, after)
+            && let Some(width) = self.world.try_grip(&tool, before, after)
         {
             self.gripper.stop_at(width);
             rested = true;
@@ -604,7 +649,7 @@ impl Controller {
         if rested {
             self.grip_event(at);
         }
-        self.world.step(&self.tool_pose, self.gripper.opening());
+        self.world.step(&tool, self.gripper.opening());
         self.world_events(at);
         self.write_sample(line);
         if finished {
