@@ -545,3 +545,35 @@ fn ideal_runs_write_the_golden_trace_byte_for_byte() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_servo_that_cannot_settle_fails_the_program_at_its_motion() {
+    // The joint of `a_joint_that_cannot_settle_ends_its_motion_with_a_fault` (PD against
+    // 1 N·m of gravity: it sags 0.039 deg, above FINE) inside a program: the run fails with
+    // rpl::sim::servo_not_settled at the DRIVE's span (line 3) while BREAK waits for it, and
+    // the statement after the BREAK never runs.
+    let source = ".PROGRAM sag()\n    x = 1\n    DRIVE 1, 5, 100\n    BREAK\n    x = 2\n.END\n";
+    let robot = builtin_robot("puma560").unwrap();
+    let (mut engine, _) = load(source, "sag.rpl", robot, EngineOptions::default()).unwrap();
+    engine.controller_mut().set_servo(ServoMode::Pid).unwrap();
+    {
+        let joint = &mut engine.controller_mut().servo_mut().unwrap().joints_mut()[0];
+        let params = ServoParams {
+            ki: 0.0,
+            gravity: 1.0,
+            ..*joint.params()
+        };
+        let q = joint.position();
+        *joint = JointServo::new(params, JointKind::Revolute, 0.004, q);
+    }
+    engine.start(None, Vec::new()).unwrap();
+    let mut host = BufferHost::default();
+    match engine.run_to_end(&mut host, 10_000_000) {
+        RunOutcome::Error(err) => {
+            assert_eq!(err.code_str(), "rpl::sim::servo_not_settled");
+            assert_eq!(err.line, 3);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(engine.global("x").unwrap().to_string(), "1");
+}

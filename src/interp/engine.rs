@@ -504,6 +504,14 @@ impl Engine {
             )),
             None => result,
         };
+        // A servo that did not settle fails the program at its motion, like a collision.
+        let result = match self.controller.take_servo_fault() {
+            Some(fault) => Err(RuntimeError::new(
+                RuntimeErrorKind::Servo(fault),
+                self.motion_span,
+            )),
+            None => result,
+        };
         let outcome = match result {
             Ok(flow) => self.apply(flow, instr),
             Err(err) => self.handle_error(err, instr),

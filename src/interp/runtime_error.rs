@@ -28,6 +28,11 @@ pub enum RuntimeErrorKind {
     #[diagnostic(transparent)]
     Motion(#[from] MotionError),
 
+    /// The joint servo (`--servo pid`) did not settle at a motion's target in time.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Servo(#[from] crate::sim::ServoError),
+
     /// `FAIL "message"`.
     #[error("{message}")]
     #[diagnostic(

@@ -2,7 +2,6 @@
 //! joints, and the settling of a motion at its target.
 
 use super::Controller;
-use crate::sim::EventKind;
 use crate::sim::servo::{
     COARSE_TOLERANCE, FINE_TOLERANCE, SETTLE_TIMEOUT, Servo, ServoError, ServoMode,
 };
@@ -86,7 +85,6 @@ impl Controller {
         }
         if let Some(settling) = &mut self.settling {
             settling.periods += 1;
-            let line = settling.line;
             if settled {
                 self.settling = None;
             } else if settling.periods as f64 * self.options.plan.dt >= SETTLE_TIMEOUT {
@@ -98,13 +96,8 @@ impl Controller {
                     tolerance,
                     timeout: SETTLE_TIMEOUT,
                 };
-                self.record(
-                    line,
-                    EventKind::Error {
-                        code: "rpl::sim::servo_not_settled".to_string(),
-                        message: fault.to_string(),
-                    },
-                );
+                // The engine takes the fault and fails the program at the motion's span
+                // (which records the `error` event).
                 self.servo_fault.get_or_insert(fault);
             }
         }
