@@ -277,20 +277,14 @@ impl BlockBuilder {
             *then_part = Some((std::mem::take(body), line.clause()));
             return;
         }
-        let mut error = SyntaxError::new(
+        let error = SyntaxError::new(
             Code::MisplacedElse,
             "`ELSE` outside an IF block",
             line.head,
             "no IF is open here",
         )
         .with_help("ELSE belongs between `IF c THEN` and its `END`");
-        if let Some(frame) = self.stack.last() {
-            error = error.with_secondary(
-                frame.opener.head,
-                format!("inside this {}", frame.kind.word()),
-            );
-        }
-        errors.push(error);
+        errors.push(self.with_open_block_label(error, |word| format!("inside this {word}")));
         self.add(error_stmt(&line), &mut Vec::new());
     }
 
@@ -342,21 +336,28 @@ impl BlockBuilder {
             });
             return;
         }
-        let mut error = SyntaxError::new(
+        let error = SyntaxError::new(
             Code::MisplacedCaseArm,
             format!("`{word}` outside a CASE block"),
             line.head,
             "no CASE is open here",
         )
         .with_help(format!("{word} arms go between `CASE e OF` and its `END`"));
-        if let Some(frame) = self.stack.last() {
-            error = error.with_secondary(
-                frame.opener.head,
-                format!("inside this {}", frame.kind.word()),
-            );
-        }
-        errors.push(error);
+        errors.push(self.with_open_block_label(error, |word| format!("inside this {word}")));
         self.add(error_stmt(&line), &mut Vec::new());
+    }
+
+    /// A "no such block open here" error, with a secondary label on the innermost block that is
+    /// open (worded by `label` from its keyword), if any.
+    fn with_open_block_label(
+        &self,
+        error: SyntaxError,
+        label: impl FnOnce(&str) -> String,
+    ) -> SyntaxError {
+        match self.stack.last() {
+            Some(frame) => error.with_secondary(frame.opener.head, label(frame.kind.word())),
+            None => error,
+        }
     }
 
     fn end_line(&mut self, line: ParsedLine, errors: &mut Vec<SyntaxError>) {
@@ -396,20 +397,14 @@ impl BlockBuilder {
                 FrameKind::Do | FrameKind::TooDeep { do_block: true }
             )
         }) else {
-            let mut error = SyntaxError::new(
+            let error = SyntaxError::new(
                 Code::UnmatchedUntil,
                 "`UNTIL` without an open DO block",
                 line.head,
                 "no DO is open here",
             )
             .with_help("a DO loop is `DO` ... `UNTIL condition`; a guarded motion puts UNTIL on the motion's line");
-            if let Some(frame) = self.stack.last() {
-                error = error.with_secondary(
-                    frame.opener.head,
-                    format!("this {} is open", frame.kind.word()),
-                );
-            }
-            errors.push(error);
+            errors.push(self.with_open_block_label(error, |word| format!("this {word} is open")));
             self.add(error_stmt(&line), &mut Vec::new());
             return;
         };
