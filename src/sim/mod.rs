@@ -96,6 +96,23 @@ pub fn push_fixed6_bytes(out: &mut Vec<u8>, x: f64) {
 
 const FIXED6_FAST_LEN: usize = 24;
 
+/// The longest text [`fixed6_into`] writes.
+pub(crate) const FIXED6_MAX_LEN: usize = FIXED6_FAST_LEN;
+
+/// [`fixed6`]`(x)` written at the start of `buffer`; its length, or `None` when the text does
+/// not fit (|x| of 10¹⁷ and more).
+pub(crate) fn fixed6_into(x: f64, buffer: &mut [u8; FIXED6_MAX_LEN]) -> Option<usize> {
+    if let Some(len) = fixed6_fast(x, buffer) {
+        return Some(len);
+    }
+    let mut text = String::with_capacity(32);
+    push_fixed6_slow(&mut text, x);
+    let bytes = text.as_bytes();
+    let target = buffer.get_mut(..bytes.len())?;
+    target.copy_from_slice(bytes);
+    Some(bytes.len())
+}
+
 /// 10¹ … 10⁹, to count integer digits.
 const POWERS_OF_TEN: [u64; 9] = [
     10,

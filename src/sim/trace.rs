@@ -9,7 +9,7 @@
 use std::io::{BufWriter, Write};
 
 use crate::geometry::{Pose, to_trans};
-use crate::sim::{OutputError, push_fixed6_bytes};
+use crate::sim::{FIXED6_MAX_LEN, OutputError, fixed6_into, push_fixed6_bytes};
 
 /// One sample of the arm's state.
 #[derive(Debug, Clone, Copy)]
@@ -32,6 +32,28 @@ pub struct TraceWriter<W: Write> {
     joints: usize,
     /// One row's bytes, reused: a row goes to `out` whole or not at all.
     row: Vec<u8>,
+    /// Per column after `t` (joints, x..roll, hand): the last value written and its text.
+    /// Most columns repeat from row to row (a joint at rest, the orientation along a line,
+    /// the jaws), and a repeated value's text is copied instead of formatted again.
+    memo: Vec<ColumnMemo>,
+    /// The last orientation converted to yaw, pitch, roll (quaternion bits) and the angles.
+    last_rotation: Option<([u64; 4], [f64; 3])>,
+}
+
+/// The text of a column's last value, when it fitted the fast formatter's buffer.
+#[derive(Debug, Clone, Copy)]
+struct ColumnMemo {
+    bits: u64,
+    len: u8,
+    text: [u8; FIXED6_MAX_LEN],
+}
+
+impl ColumnMemo {
+    const EMPTY: ColumnMemo = ColumnMemo {
+        bits: 0,
+        len: 0,
+        text: [0; FIXED6_MAX_LEN],
+    };
 }
 
 /// The header row for a robot with `joints` joints, without the line break.
@@ -53,6 +75,8 @@ impl<W: Write> TraceWriter<W> {
             out: BufWriter::with_capacity(64 * 1024, out),
             joints,
             row: Vec::with_capacity(256),
+            memo: vec![ColumnMemo::EMPTY; joints + 7],
+            last_rotation: None,
         };
         let head = header(joints);
         writer.write_line(head.as_bytes())?;
@@ -67,41 +91,67 @@ impl<W: Write> TraceWriter<W> {
                 found: sample.joints.len(),
             });
         }
-        let pose = to_trans(sample.tool);
         let mut row = std::mem::take(&mut self.row);
         row.clear();
-        let push = |row: &mut Vec<u8>, field: &dyn Fn() -> String, x: f64, angle: bool| {
-            if !x.is_finite() {
-                return Err(OutputError::NotFinite {
+        let result = self
+            .fill_row(&mut row, sample)
+            .and_then(|()| self.write_line(&row));
+        self.row = row;
+        result
+    }
+
+    fn fill_row(&mut self, row: &mut Vec<u8>, sample: &TraceSample<'_>) -> Result<(), OutputError> {
+        const POSE: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
+        let check = |field: &dyn Fn() -> String, x: f64| {
+            if x.is_finite() {
+                Ok(())
+            } else {
+                Err(OutputError::NotFinite {
                     what: "trace",
                     field: field(),
                     value: x,
-                });
+                })
             }
-            if !row.is_empty() {
-                row.push(b',');
-            }
-            let start = row.len();
-            push_fixed6_bytes(row, x);
-            if angle && &row[start..] == b"-180.000000" {
-                row.remove(start);
-            }
-            Ok(())
         };
-        push(&mut row, &|| "t".into(), sample.t, false)?;
+        check(&|| "t".into(), sample.t)?;
+        push_fixed6_bytes(row, sample.t);
         for (i, &j) in sample.joints.iter().enumerate() {
-            push(&mut row, &|| format!("j{}", i + 1), j, false)?;
+            check(&|| format!("j{}", i + 1), j)?;
+            row.push(b',');
+            push_memo(row, &mut self.memo[i], j, false);
         }
-        const POSE: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
+        let position = sample.tool.translation.vector;
+        let angles = self.angles(sample.tool);
+        let pose = [
+            position.x, position.y, position.z, angles[0], angles[1], angles[2],
+        ];
         for (i, &c) in pose.iter().enumerate() {
-            push(&mut row, &|| POSE[i].into(), c, i >= 3)?;
+            check(&|| POSE[i].into(), c)?;
+            row.push(b',');
+            push_memo(row, &mut self.memo[self.joints + i], c, i >= 3);
         }
-        push(&mut row, &|| "hand".into(), sample.hand, false)?;
+        check(&|| "hand".into(), sample.hand)?;
         row.push(b',');
-        push_decimal(&mut row, sample.line);
-        let result = self.write_line(&row);
-        self.row = row;
-        result
+        push_memo(row, &mut self.memo[self.joints + 6], sample.hand, false);
+        row.push(b',');
+        push_decimal(row, sample.line);
+        Ok(())
+    }
+
+    /// Yaw, pitch, roll of `tool` as [`to_trans`] gives them, converted again only when the
+    /// orientation changed since the last row.
+    fn angles(&mut self, tool: &Pose) -> [f64; 3] {
+        let bits = tool.rotation.coords.map(f64::to_bits);
+        let key = [bits[0], bits[1], bits[2], bits[3]];
+        if let Some((last, angles)) = self.last_rotation
+            && last == key
+        {
+            return angles;
+        }
+        let [_, _, _, yaw, pitch, roll] = to_trans(tool);
+        let angles = [yaw, pitch, roll];
+        self.last_rotation = Some((key, angles));
+        angles
     }
 
     /// Flushes the buffer and returns the writer.
@@ -121,6 +171,35 @@ impl<W: Write> TraceWriter<W> {
                 source,
             })
     }
+}
+
+/// Appends the text of `x` (finite), from the column's memo when `x` is its last value. An
+/// angle that prints as `-180.000000` is written `180.000000`.
+fn push_memo(row: &mut Vec<u8>, memo: &mut ColumnMemo, x: f64, angle: bool) {
+    let bits = x.to_bits();
+    if memo.len == 0 || memo.bits != bits {
+        let mut text = [0u8; FIXED6_MAX_LEN];
+        let Some(mut len) = fixed6_into(x, &mut text) else {
+            // Too long for the buffer (|x| ≥ 10⁹): formatted in place, not remembered.
+            let start = row.len();
+            push_fixed6_bytes(row, x);
+            if angle && &row[start..] == b"-180.000000" {
+                row.remove(start);
+            }
+            memo.len = 0;
+            return;
+        };
+        if angle && &text[..len] == b"-180.000000" {
+            text.copy_within(1..len, 0);
+            len -= 1;
+        }
+        *memo = ColumnMemo {
+            bits,
+            len: len as u8,
+            text,
+        };
+    }
+    row.extend_from_slice(&memo.text[..usize::from(memo.len)]);
 }
 
 /// Appends `n` in decimal, as `n.to_string()` writes it.
