@@ -28,7 +28,8 @@ use crate::sim::sink::{EventSink, NullSink, TraceSink};
 use crate::sim::timescale::TimeScale;
 use crate::sim::{Event, EventKind, OutputError, TraceSample};
 use crate::trajectory::{
-    MotionKind, MotionRequest, PlanError, PlanOptions, Samples, SpeedSetting, Trajectory, plan,
+    MotionKind, MotionRequest, PlanError, PlanOptions, Sample, Samples, SpeedSetting, Trajectory,
+    plan,
 };
 
 /// Settings of a controller that do not change during a run.
@@ -114,12 +115,15 @@ struct ActiveMotion {
     /// The samples still to apply, computed one per period (lazily: a motion cut short by a
     /// stop never computes the rest).
     samples: Samples,
+    /// The state of the last sample applied (a buffer reused every period).
+    sample: Sample,
+    /// Whether `sample` holds the trajectory's velocity and acceleration at `elapsed` off the
+    /// planned grid (the clock's rates for the next step).
+    rates_valid: bool,
     /// Time within the trajectory of the last sample applied (the trajectory clock τ).
     elapsed: f64,
     /// How fast τ runs: a monitor SPEED change during the motion rescales it.
     clock: TimeScale,
-    /// Trajectory velocity and acceleration at τ, once the clock has left the planned grid.
-    rates: Option<(Vec<f64>, Vec<f64>)>,
     line: u32,
 }
 
@@ -127,44 +131,52 @@ impl ActiveMotion {
     /// The motion, unless it has no sample after t = 0.
     fn new(trajectory: Trajectory, line: u32, clock: TimeScale) -> Option<Self> {
         let mut samples = trajectory.samples();
+        let mut sample = Sample::empty();
         // The sample at t = 0 is the state the arm is already in.
-        samples.next();
+        samples.next_into(&mut sample);
         if samples.size_hint().0 == 0 {
             return None;
         }
         Some(ActiveMotion {
             trajectory,
             samples,
+            sample,
+            rates_valid: false,
             elapsed: 0.0,
             clock,
-            rates: None,
             line,
         })
     }
 
-    /// The next state of the arm, one control period `dt` on at monitor speed `monitor`,
-    /// and whether it is the motion's last.
-    fn step(&mut self, monitor: f64, dt: f64) -> Option<(crate::trajectory::Sample, bool)> {
+    /// Moves `sample` one control period `dt` on at monitor speed `monitor`; whether there
+    /// was a next state, and whether it is the motion's last.
+    fn step(&mut self, monitor: f64, dt: f64) -> Option<bool> {
         if self.clock.on_plan(monitor) {
-            let sample = self.samples.next()?;
-            return Some((sample, self.samples.size_hint().0 == 0));
+            if !self.samples.next_into(&mut self.sample) {
+                return None;
+            }
+            return Some(self.samples.size_hint().0 == 0);
         }
         let trajectory = &self.trajectory;
-        let (qd, qdd) = self.rates.take().unwrap_or_else(|| {
-            let state = trajectory.sample_at(self.elapsed);
-            (state.qd, state.qdd)
-        });
-        let advance = self
-            .clock
-            .advance(monitor, trajectory.robot(), &qd, &qdd, dt);
+        if !self.rates_valid {
+            trajectory.sample_into(self.elapsed, &mut self.sample);
+        }
+        let advance = self.clock.advance(
+            monitor,
+            trajectory.robot(),
+            &self.sample.qd,
+            &self.sample.qdd,
+            dt,
+        );
         let duration = trajectory.duration();
         // The last period lands exactly on the target (possibly a shorter step of τ).
         let t = self.elapsed + advance;
         let last = t >= duration - 1e-9;
-        let mut sample = trajectory.sample_at(if last { duration } else { t });
-        sample.t = if last { duration } else { t };
-        self.rates = Some((sample.qd.clone(), sample.qdd.clone()));
-        Some((sample, last))
+        let t = if last { duration } else { t };
+        trajectory.sample_into(t, &mut self.sample);
+        self.sample.t = t;
+        self.rates_valid = true;
+        Some(last)
     }
 }
 
@@ -551,9 +563,11 @@ impl Controller {
         let dt = self.dt();
         if let Some(active) = &mut self.active {
             match active.step(monitor, dt) {
-                Some((sample, last)) => {
+                Some(last) => {
+                    let sample = &active.sample;
                     active.elapsed = sample.t;
-                    self.joints = sample.q;
+                    self.joints.clear();
+                    self.joints.extend_from_slice(&sample.q);
                     let previous = self.tool_pose.translation.vector;
                     self.tool_pose = sample.tool_pose;
                     self.path_length += (self.tool_pose.translation.vector - previous).norm();

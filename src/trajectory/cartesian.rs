@@ -24,9 +24,9 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::geometry::Pose;
 use crate::robot::Robot;
 
+use super::cursor::{CartesianCursor, CursorFailure, Replay};
 use super::error::PlanError;
 use super::profile::TimeLaw;
-use super::sample::{CartesianCursor, CursorFailure};
 use super::{MotionRequest, PlanOptions};
 
 /// An arm configuration as words (`["righty", "above", "noflip"]`; unused slots empty), so that
@@ -301,6 +301,10 @@ pub(crate) struct CartesianMotion {
     pub start_singular: bool,
     /// (sample index, joints) every [`CHECKPOINT_EVERY`] samples, for random access.
     pub checkpoints: Vec<(usize, Vec<f64>)>,
+    /// The joints of the first samples as the last check pass solved them (at most
+    /// [`super::cursor::REPLAY_SAMPLES`]), so that stepping the motion from its start does not
+    /// solve them again.
+    pub replay: Replay,
 }
 
 /// How often the check pass stores the joints, in samples: random access then solves at most
@@ -323,11 +327,12 @@ impl CartesianMotion {
     fn check(&mut self, robot: &Robot, dt: f64) -> Result<Demand, CursorFailure> {
         let mut demand = Demand::default();
         self.checkpoints.clear();
+        self.replay = Replay::default();
         let mut checkpoints = Vec::new();
-        {
+        let replay = {
             // A motion from rest is at rest before its first sample; a stop starts moving.
             let starts_at_rest = self.law.state(0.0).velocity == 0.0;
-            let mut cursor = CartesianCursor::new(&*self, robot, dt);
+            let mut cursor = CartesianCursor::recording(&*self, robot, dt);
             // Buffers for the whole pass: nothing is allocated per sample.
             let dof = robot.dof();
             let (mut qd, mut qdd) = (vec![0.0; dof], vec![0.0; dof]);
@@ -384,8 +389,10 @@ impl CartesianMotion {
                 before_qd.copy_from_slice(qd);
                 first = false;
             }
-        }
+            cursor.into_recording()
+        };
         self.checkpoints = checkpoints;
+        self.replay = replay;
         Ok(demand)
     }
 
@@ -394,6 +401,7 @@ impl CartesianMotion {
     pub fn stop_from(&self, robot: &Robot, t: f64, dt: f64) -> CartesianMotion {
         let start_q = super::sample::sample_at_cartesian(self, robot, t, dt).q;
         let mut stop = self.clone();
+        stop.replay = Replay::default();
         stop.start_singular = self.solver.is_singular(&start_q);
         stop.start_q = start_q;
         let mut decel = self.law.max_decel();
@@ -470,6 +478,7 @@ pub(crate) fn plan_path(
         solver,
         start_q: start.to_vec(),
         checkpoints: Vec::new(),
+        replay: Replay::default(),
     };
     // A little headroom so that the re-sampled grid after scaling stays inside the limits.
     const HEADROOM: f64 = 1.002;

@@ -43,6 +43,7 @@
 //!   with a brake.
 
 pub mod cartesian;
+mod cursor;
 mod error;
 pub mod joint;
 pub mod profile;
@@ -427,6 +428,12 @@ impl Trajectory {
     /// step through a motion.
     pub fn sample_at(&self, t: f64) -> Sample {
         sample::sample_at(self, t)
+    }
+
+    /// [`Trajectory::sample_at`] into `out`, reusing its vectors (joint motions allocate
+    /// nothing once `out` has the robot's joint count).
+    pub fn sample_into(&self, t: f64, out: &mut Sample) {
+        sample::sample_into(self, t, out);
     }
 
     /// The samples at t = 0, dt, 2·dt, …, duration, computed one at a time. The iterator owns
