@@ -6,7 +6,7 @@
 //! `-180.000000` is written `180.000000`, the one form [`clean_angle`](crate::geometry::clean_angle)
 //! also uses. `line` is a whole number. Lines end with `\n`.
 
-use std::io::{BufWriter, Write};
+use std::io::Write;
 
 use crate::geometry::{Pose, to_trans};
 use crate::sim::{FIXED6_MAX_LEN, OutputError, fixed6_into, push_fixed6_bytes};
@@ -28,10 +28,12 @@ pub struct TraceSample<'a> {
 
 /// Writes a trace to any writer, buffered.
 pub struct TraceWriter<W: Write> {
-    out: BufWriter<W>,
+    /// The writer; `None` once finished.
+    out: Option<W>,
     joints: usize,
-    /// One row's bytes, reused: a row goes to `out` whole or not at all.
-    row: Vec<u8>,
+    /// Whole rows not yet given to `out` (rows are formatted straight into it; a row that
+    /// fails is cut off again, so `out` gets rows whole or not at all).
+    buffer: Vec<u8>,
     /// Per column after `t` (joints, x..roll, hand): the last value written and its text.
     /// Most columns repeat from row to row (a joint at rest, the orientation along a line,
     /// the jaws), and a repeated value's text is copied instead of formatted again.
@@ -72,14 +74,14 @@ impl<W: Write> TraceWriter<W> {
     /// Starts a trace for a robot with `joints` joints and writes the header.
     pub fn new(out: W, joints: usize) -> Result<Self, OutputError> {
         let mut writer = TraceWriter {
-            out: BufWriter::with_capacity(64 * 1024, out),
+            out: Some(out),
             joints,
-            row: Vec::with_capacity(256),
+            buffer: Vec::with_capacity(BUFFER_BYTES + 1024),
             memo: vec![ColumnMemo::EMPTY; joints + 7],
             last_rotation: None,
         };
-        let head = header(joints);
-        writer.write_line(head.as_bytes())?;
+        writer.buffer.extend_from_slice(header(joints).as_bytes());
+        writer.buffer.push(b'\n');
         Ok(writer)
     }
 
@@ -91,13 +93,20 @@ impl<W: Write> TraceWriter<W> {
                 found: sample.joints.len(),
             });
         }
-        let mut row = std::mem::take(&mut self.row);
-        row.clear();
-        let result = self
-            .fill_row(&mut row, sample)
-            .and_then(|()| self.write_line(&row));
-        self.row = row;
-        result
+        let mut buffer = std::mem::take(&mut self.buffer);
+        let start = buffer.len();
+        let filled = self.fill_row(&mut buffer, sample);
+        if filled.is_err() {
+            buffer.truncate(start);
+        } else {
+            buffer.push(b'\n');
+        }
+        self.buffer = buffer;
+        filled?;
+        if self.buffer.len() >= BUFFER_BYTES {
+            self.flush_buffer()?;
+        }
+        Ok(())
     }
 
     fn fill_row(&mut self, row: &mut Vec<u8>, sample: &TraceSample<'_>) -> Result<(), OutputError> {
@@ -155,21 +164,33 @@ impl<W: Write> TraceWriter<W> {
     }
 
     /// Flushes the buffer and returns the writer.
-    pub fn finish(self) -> Result<W, OutputError> {
-        self.out.into_inner().map_err(|e| OutputError::Io {
-            what: "trace",
-            source: e.into_error(),
-        })
+    pub fn finish(mut self) -> Result<W, OutputError> {
+        self.flush_buffer()?;
+        Ok(self.out.take().expect("a trace writer is finished once"))
     }
 
-    fn write_line(&mut self, line: &[u8]) -> Result<(), OutputError> {
-        self.out
-            .write_all(line)
-            .and_then(|_| self.out.write_all(b"\n"))
-            .map_err(|source| OutputError::Io {
-                what: "trace",
-                source,
-            })
+    /// Gives the buffered rows to the writer.
+    fn flush_buffer(&mut self) -> Result<(), OutputError> {
+        let Some(out) = &mut self.out else {
+            return Ok(());
+        };
+        let result = out.write_all(&self.buffer);
+        self.buffer.clear();
+        result.map_err(|source| OutputError::Io {
+            what: "trace",
+            source,
+        })
+    }
+}
+
+/// Rows are given to the writer in chunks of about this many bytes.
+const BUFFER_BYTES: usize = 64 * 1024;
+
+impl<W: Write> Drop for TraceWriter<W> {
+    /// A writer dropped without [`TraceWriter::finish`] still writes its rows (errors are
+    /// lost, as with a dropped `BufWriter`).
+    fn drop(&mut self) {
+        let _ = self.flush_buffer();
     }
 }
 
@@ -178,9 +199,8 @@ impl<W: Write> TraceWriter<W> {
 fn push_memo(row: &mut Vec<u8>, memo: &mut ColumnMemo, x: f64, angle: bool) {
     let bits = x.to_bits();
     if memo.len == 0 || memo.bits != bits {
-        let mut text = [0u8; FIXED6_MAX_LEN];
-        let Some(mut len) = fixed6_into(x, &mut text) else {
-            // Too long for the buffer (|x| ≥ 10⁹): formatted in place, not remembered.
+        let Some(mut len) = fixed6_into(x, &mut memo.text) else {
+            // Too long for the buffer (|x| ≥ 10¹⁷): formatted in place, not remembered.
             let start = row.len();
             push_fixed6_bytes(row, x);
             if angle && &row[start..] == b"-180.000000" {
@@ -189,17 +209,17 @@ fn push_memo(row: &mut Vec<u8>, memo: &mut ColumnMemo, x: f64, angle: bool) {
             memo.len = 0;
             return;
         };
-        if angle && &text[..len] == b"-180.000000" {
-            text.copy_within(1..len, 0);
+        if angle && &memo.text[..len] == b"-180.000000" {
+            memo.text.copy_within(1..len, 0);
             len -= 1;
         }
-        *memo = ColumnMemo {
-            bits,
-            len: len as u8,
-            text,
-        };
+        memo.bits = bits;
+        memo.len = len as u8;
     }
-    row.extend_from_slice(&memo.text[..usize::from(memo.len)]);
+    // The whole buffer (a fixed-size copy, no call to memcpy), then cut to the text.
+    let start = row.len();
+    row.extend_from_slice(&memo.text);
+    row.truncate(start + usize::from(memo.len));
 }
 
 /// Appends `n` in decimal, as `n.to_string()` writes it.
