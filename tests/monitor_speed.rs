@@ -87,8 +87,16 @@ fn assert_within_limits(rows: &[Vec<f64>]) {
 /// Every row lies on the joint move's straight joint-space path, moving forward.
 fn assert_on_joint_path(rows: &[Vec<f64>], start: &[f64], target: &[f64]) {
     let mut previous = 0.0;
+    // Progress measured on the joint that moves farthest (all move in proportion).
+    let lead = (0..start.len())
+        .max_by(|&a, &b| {
+            (target[a] - start[a])
+                .abs()
+                .total_cmp(&(target[b] - start[b]).abs())
+        })
+        .unwrap();
     for (k, q) in rows.iter().enumerate() {
-        let progress = (q[0] - start[0]) / (target[0] - start[0]);
+        let progress = (q[lead] - start[lead]) / (target[lead] - start[lead]);
         for j in 0..q.len() {
             let expected = start[j] + progress * (target[j] - start[j]);
             assert!(
@@ -211,28 +219,212 @@ fn monitor_speed_changes_are_deterministic() {
     assert_eq!(a, b);
 }
 
-#[test]
-fn a_motion_planned_slower_keeps_its_timing_when_the_speed_rises() {
-    let (start, target) = three_joint_move();
+/// Runs the three-joint move planned at monitor speed `planned`, applying `changes` (tick,
+/// monitor speed) and an optional stop; returns the joints of every period (start first, three
+/// rest periods after the end).
+fn run_planned_at(
+    planned: f64,
+    start: &[f64],
+    target: &[f64],
+    changes: &[(u64, f64)],
+    stop_at: Option<u64>,
+) -> Vec<Vec<f64>> {
     let mut c = puma();
-    c.settings_mut().monitor_speed = 50.0;
-    c.set_joints(start.clone());
+    c.settings_mut().monitor_speed = planned;
+    c.set_joints(start.to_vec());
     c.start_motion(
         MotionKind::Joint {
-            target: target.clone(),
+            target: target.to_vec(),
         },
         1,
     )
     .unwrap();
-    c.settings_mut().monitor_speed = 100.0;
-    let mut ticks = 0;
+    let mut rows = vec![c.joints().to_vec()];
+    let mut tick = 0;
     while c.is_moving() {
+        for &(at, speed) in changes {
+            if at == tick {
+                c.settings_mut().monitor_speed = speed;
+            }
+        }
+        if stop_at == Some(tick) {
+            c.stop_motion();
+        }
         c.tick(1);
-        ticks += 1;
+        tick += 1;
+        rows.push(c.joints().to_vec());
+        assert!(tick < 100_000, "the motion never ends");
     }
-    // Planned at 50 deg/s for joint 1: 120/50 + 50/300 = 2.5667 s → 642 periods; raising the
-    // monitor speed would scale its accelerations past the limit, so the plan's timing stays.
-    assert_eq!(ticks, 642);
+    for _ in 0..3 {
+        c.tick(1);
+        rows.push(c.joints().to_vec());
+    }
+    rows
+}
+
+#[test]
+fn raising_the_speed_above_the_plan_shortens_the_motion_in_progress() {
+    let (start, target) = three_joint_move();
+    // Planned at monitor speed 50: joint 1 (leading) 120° at 50 deg/s, 300 deg/s²: 1/6 s
+    // accelerating over 4.1667°, 111.667° cruising in 2.2333 s, 1/6 s braking: 2.5667 s →
+    // 642 periods (2.568 s, stretched by k = 2.568/2.5667 = 1.000519). The acceleration phase
+    // ends at τa = k/6 = 0.166753 s, the braking begins at τd = 2.568 − k/6 = 2.401247 s.
+    let plain = run_planned_at(50.0, &start, &target, &[], None);
+    assert_eq!(periods(&plain), 642);
+
+    // Raised to 100 at tick 100 (t = τ = 0.4 s, cruising): the rate may reach 100/50 = 2
+    // (joint 1 then at 2 · 49.974 = 99.95 deg/s ≤ 100). It ramps at ṡ = 2·s (q̇·ṡ = 50 · 4 =
+    // 200 deg/s² ≤ 0.9 · 300), s = e^(2t): 1 → 2 in ln 2 / 2 = 0.346574 s of real time while τ
+    // gains ∫s dt = (2 − 1)/2 = 0.5 s (τ = 0.9 s at t = 0.746574 s). At s > 1 the plan's
+    // braking (q̈ = −300) would exceed the limit, so the rate must be back at 1 by τd: braking
+    // it at the same ramp takes 0.5 s of τ, from τ = 1.901247 s. Cruising at s = 2 from τ 0.9
+    // to 1.901247 s takes 1.001247 / 2 = 0.500624 s (t = 1.247198 s); the ramp down 0.346574 s
+    // (t = 1.593772 s); the braking at s = 1 k/6 = 0.166753 s: t = 1.760525 s, 440.1 periods,
+    // 0.8075 s shorter than the plan's 2.568 s.
+    let raised = run_planned_at(50.0, &start, &target, &[(100, 100.0)], None);
+    let took = periods(&raised) as f64 * DT;
+    assert!((took - 1.760525).abs() <= 2.0 * DT, "took {took} s");
+    assert!(
+        ((2.568 - took) - 0.8075).abs() <= 2.0 * DT,
+        "saved {}",
+        2.568 - took
+    );
+    // At s = 2 (t = 1.0 s is tick 250, between 0.7466 and 1.2472 s) joint 1 steps twice the
+    // plan's cruise, 2 · 50/k deg/s · dt.
+    let cruise = 50.0 * (120.0 / 50.0 + 50.0 / 300.0) / 2.568;
+    let step = raised[251][0] - raised[250][0];
+    assert!((step - 2.0 * cruise * DT).abs() < 1e-9, "{step}");
+
+    // Raised from the start (tick 0, accelerating at the limit): the rate holds at 1 until
+    // the cruise begins (τa = 0.166753 s), then as above: ramp to 2 (τ 0.666753 s at
+    // t = 0.513327 s), cruise to τ = 1.901247 s (t = 1.130574 s), ramp down (t = 1.477148 s),
+    // brake (t = 1.643901 s): 411 periods.
+    let early = run_planned_at(50.0, &start, &target, &[(0, 100.0)], None);
+    let took = periods(&early) as f64 * DT;
+    assert!((took - 1.643901).abs() <= 2.0 * DT, "took {took} s");
+
+    for rows in [&raised, &early] {
+        let last = &rows[rows.len() - 1];
+        for j in 0..6 {
+            assert!((last[j] - target[j]).abs() < 1e-9);
+        }
+        assert_on_joint_path(rows, &start, &target);
+        assert_within_limits(rows);
+    }
+}
+
+#[test]
+fn raised_speeds_never_exceed_the_limits() {
+    use rand::{Rng, SeedableRng};
+    let cases: usize = std::env::var("RPL_PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(12);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x0053_5045_4544);
+    let robot = load_robot("puma560").unwrap();
+    for case in 0..cases {
+        let start: Vec<f64> = robot
+            .joints
+            .iter()
+            .map(|j| rng.random_range(j.limits[0] * 0.5..j.limits[1] * 0.5))
+            .collect();
+        let target: Vec<f64> = robot
+            .joints
+            .iter()
+            .map(|j| rng.random_range(j.limits[0] * 0.5..j.limits[1] * 0.5))
+            .collect();
+        let planned = rng.random_range(10.0..60.0);
+        let mut changes = Vec::new();
+        let mut tick = 0;
+        for _ in 0..rng.random_range(1..4) {
+            tick += rng.random_range(0..150);
+            changes.push((tick, rng.random_range(planned..100.0)));
+        }
+        let stop = (rng.random_range(0..4) == 0).then(|| tick + rng.random_range(0..200));
+        let rows = run_planned_at(planned, &start, &target, &changes, stop);
+        // (The path is kept as in the hand-picked moves above; a random coordinated move need
+        // not be a straight joint-space line, its joints' shapes differing.)
+        assert_within_limits(&rows);
+        let last = &rows[rows.len() - 1];
+        if stop.is_none() {
+            for j in 0..6 {
+                assert!(
+                    (last[j] - target[j]).abs() < 1e-9,
+                    "case {case}: {changes:?} ends at {last:?}"
+                );
+            }
+        }
+        assert_eq!(rows[rows.len() - 1], rows[rows.len() - 2], "at rest");
+    }
+}
+
+#[test]
+fn a_straight_line_sped_up_keeps_the_tool_speed_and_the_joint_limits() {
+    use rpl::geometry::trans;
+    let robot = load_robot("puma560").unwrap();
+    let start = trans(500.0, -150.0, 300.0, 0.0, 180.0, 0.0);
+    let target = trans(500.0, 150.0, 300.0, 0.0, 180.0, 0.0);
+    for (planned, changes, stop) in [
+        (30.0, vec![(60, 100.0)], None),
+        (20.0, vec![(30, 100.0), (200, 60.0)], None),
+        (25.0, vec![(40, 100.0)], Some(150)),
+    ] {
+        let mut c = puma();
+        c.start_motion(MotionKind::JointToPose { target: start }, 1)
+            .unwrap();
+        while c.is_moving() {
+            c.tick(1);
+        }
+        c.settings_mut().monitor_speed = planned;
+        c.start_motion(MotionKind::Line { target }, 2).unwrap();
+        let mut rows = vec![c.joints().to_vec()];
+        let mut positions = vec![c.here().translation.vector];
+        let mut tick = 0;
+        while c.is_moving() {
+            for &(at, speed) in &changes {
+                if at == tick {
+                    c.settings_mut().monitor_speed = speed;
+                }
+            }
+            if stop == Some(tick) {
+                c.stop_motion();
+            }
+            c.tick(2);
+            tick += 1;
+            let p = c.pose_of(c.joints()).translation.vector;
+            assert!(
+                (p.x - 500.0).abs() < 1e-6 && (p.z - 300.0).abs() < 1e-6,
+                "{p:?}"
+            );
+            rows.push(c.joints().to_vec());
+            positions.push(c.here().translation.vector);
+        }
+        for _ in 0..3 {
+            c.tick(2);
+            rows.push(c.joints().to_vec());
+        }
+        assert_within_limits(&rows);
+        let mut fastest: f64 = 0.0;
+        for w in positions.windows(2) {
+            let speed = (w[1] - w[0]).norm() / DT;
+            assert!(
+                speed <= robot.max_tool_speed * (1.0 + 1e-9),
+                "tool at {speed} mm/s ({planned} → {changes:?})"
+            );
+            fastest = fastest.max(speed);
+        }
+        // Faster than the plan's own tool speed (the planned percent of 500 mm/s).
+        assert!(
+            fastest > planned / 100.0 * robot.max_tool_speed * 1.5,
+            "{fastest}"
+        );
+        if stop.is_none() {
+            let error = (c.here().to_homogeneous() - target.to_homogeneous())
+                .abs()
+                .max();
+            assert!(error < 1e-6, "{error}");
+        }
+    }
 }
 
 #[test]

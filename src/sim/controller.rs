@@ -25,7 +25,7 @@ use crate::robot::Robot;
 use crate::sim::gripper::{GripCommand, Gripper, GripperOptions};
 use crate::sim::signals::Signals;
 use crate::sim::sink::{EventSink, NullSink, TraceSink};
-use crate::sim::timescale::TimeScale;
+use crate::sim::timescale::{Lookahead, TimeScale};
 use crate::sim::{Event, EventKind, OutputError, TraceSample};
 use crate::trajectory::{
     MotionKind, MotionRequest, PlanError, PlanOptions, Sample, Samples, SpeedSetting, Trajectory,
@@ -124,6 +124,8 @@ struct ActiveMotion {
     elapsed: f64,
     /// How fast τ runs: a monitor SPEED change during the motion rescales it.
     clock: TimeScale,
+    /// The plan ahead of τ, read once the clock runs faster than planned.
+    lookahead: Lookahead,
     line: u32,
 }
 
@@ -144,6 +146,7 @@ impl ActiveMotion {
             rates_valid: false,
             elapsed: 0.0,
             clock,
+            lookahead: Lookahead::default(),
             line,
         })
     }
@@ -163,9 +166,9 @@ impl ActiveMotion {
         }
         let advance = self.clock.advance(
             monitor,
-            trajectory.robot(),
-            &self.sample.qd,
-            &self.sample.qdd,
+            trajectory,
+            &mut self.lookahead,
+            (self.elapsed, &self.sample.qd, &self.sample.qdd),
             dt,
         );
         let duration = trajectory.duration();
@@ -530,9 +533,18 @@ impl Controller {
     /// the arm is at rest. Used for UNTIL, REACTI and abort.
     pub fn stop_motion(&mut self) {
         if let Some(active) = self.active.take() {
-            let stop = active.trajectory.stop_from(active.elapsed);
-            // The stop runs on the motion's clock: it starts at the arm's actual velocity.
-            self.active = ActiveMotion::new(stop, active.line, active.clock);
+            let rate = active.clock.rate();
+            self.active = if rate > 1.0 {
+                // Faster than planned: the stop starts at the arm's actual velocity (rate
+                // times the plan's) and brakes at its own planned pace.
+                let stop = active.trajectory.stop_from_scaled(active.elapsed, rate);
+                let clock = TimeScale::new(self.settings.monitor_speed);
+                ActiveMotion::new(stop, active.line, clock)
+            } else {
+                // The stop runs on the motion's clock: it starts at the arm's actual velocity.
+                let stop = active.trajectory.stop_from(active.elapsed);
+                ActiveMotion::new(stop, active.line, active.clock)
+            };
         }
     }
 

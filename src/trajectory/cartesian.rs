@@ -397,26 +397,43 @@ impl CartesianMotion {
     }
 
     /// A stop on the path from time `t`, at the law's deceleration, made softer where the
-    /// joints need it (the brake starts at the speed the motion has at `t`).
-    pub fn stop_from(&self, robot: &Robot, t: f64, dt: f64) -> CartesianMotion {
+    /// joints need it (the brake starts at the speed the motion has at `t`), for the motion
+    /// followed `rate` times faster than planned
+    /// at `t` (1 as planned; more after a monitor speed raised mid-motion): the brake starts at `rate` times the planned
+    /// path speed, and its deceleration is the law's own divided by `rate²` (what the planner's
+    /// time scaling allowed at that speed), made softer where the joints need it.
+    pub fn stop_from_scaled(&self, robot: &Robot, t: f64, rate: f64, dt: f64) -> CartesianMotion {
         let start_q = super::sample::sample_at_cartesian(self, robot, t, dt).q;
         let mut stop = self.clone();
         stop.replay = Replay::default();
         stop.start_singular = self.solver.is_singular(&start_q);
         stop.start_q = start_q;
         let mut decel = self.law.max_decel();
-        stop.law = self.law.brake_from(t, decel).rounded_to_period(dt);
+        if rate > 1.0 {
+            decel /= rate * rate;
+        }
+        let brake = |decel: f64| {
+            self.law
+                .brake_from_scaled(t, rate, decel)
+                .rounded_to_period(dt)
+        };
+        stop.law = brake(decel);
         for _ in 0..4 {
             match stop.check(robot, dt) {
                 Ok(demand) if demand.factor > 1.0 => {
                     decel /= demand.factor * demand.factor * 1.01;
-                    stop.law = self.law.brake_from(t, decel).rounded_to_period(dt);
+                    stop.law = brake(decel);
                 }
                 // Within limits, or a failure the original motion would have met anyway.
                 _ => break,
             }
         }
         stop
+    }
+
+    /// The planned speed of the tool point along the path at `t`, mm/s.
+    pub fn tool_speed_at(&self, t: f64) -> f64 {
+        self.law.state(t).velocity.abs() * self.path.length()
     }
 }
 

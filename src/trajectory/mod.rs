@@ -446,14 +446,25 @@ impl Trajectory {
     /// deceleration limit (for `UNTIL` and `REACTI`). The stop starts at time 0 of the new
     /// trajectory, in the state the original had at `t`; it lasts whole control periods.
     pub fn stop_from(&self, t: f64) -> Trajectory {
+        self.stop_from_scaled(t, 1.0)
+    }
+
+    /// [`Trajectory::stop_from`] for the trajectory followed `rate` times faster than planned
+    /// at `t` (its clock sped up by a raised monitor speed): the stop starts at the arm's actual
+    /// velocity, `rate` times the planned one, and brakes within the limits; it runs at its
+    /// own planned speed (rate 1).
+    pub fn stop_from_scaled(&self, t: f64, rate: f64) -> Trajectory {
         let t = t.clamp(0.0, self.duration());
         let motion = match &self.motion {
             Motion::Joint(_) | Motion::Brake(_) | Motion::Via(_) => {
-                let state = self.sample_at(t);
+                let mut state = self.sample_at(t);
+                if rate != 1.0 {
+                    state.qd.iter_mut().for_each(|v| *v *= rate);
+                }
                 Motion::Brake(JointBrake::new(&self.robot, &state.q, &state.qd, self.dt))
             }
             Motion::Cartesian(c) => {
-                Motion::Cartesian(Arc::new(c.stop_from(&self.robot, t, self.dt)))
+                Motion::Cartesian(Arc::new(c.stop_from_scaled(&self.robot, t, rate, self.dt)))
             }
         };
         Trajectory {
@@ -461,6 +472,21 @@ impl Trajectory {
             dt: self.dt,
             motion,
         }
+    }
+
+    /// For a straight line or arc, the planned speed of the tool point at `t`, mm/s.
+    pub fn tool_speed_at(&self, t: f64) -> Option<f64> {
+        match &self.motion {
+            Motion::Cartesian(c) => Some(c.tool_speed_at(t.clamp(0.0, self.duration()))),
+            _ => None,
+        }
+    }
+
+    /// The samples on the control grid from sample `index` (t = index·dt) to the end, computed
+    /// one at a time as [`Trajectory::samples`] does (a Cartesian motion starts from its
+    /// nearest checkpoint before `index`).
+    pub fn samples_from(&self, index: usize) -> Samples {
+        Samples::starting_at(self, index)
     }
 
     /// For a via-point motion, the times at which it passes the start, each via and the target.

@@ -373,10 +373,16 @@ impl TimeLaw {
 
     /// A stop from the state at `t` with constant deceleration `decel`.
     pub fn brake_from(&self, t: f64, decel: f64) -> Self {
+        self.brake_from_scaled(t, 1.0, decel)
+    }
+
+    /// [`TimeLaw::brake_from`] for the law followed `rate` times faster than planned: the stop
+    /// starts at the position at `t` with `rate` times its speed.
+    pub fn brake_from_scaled(&self, t: f64, rate: f64, decel: f64) -> Self {
         let state = self.state(t);
         Self::Brake(Brake {
             start: state.position,
-            speed: state.velocity.max(0.0),
+            speed: (state.velocity * rate).max(0.0),
             decel,
         })
     }

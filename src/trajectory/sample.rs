@@ -55,6 +55,38 @@ impl Samples {
 }
 
 impl Samples {
+    /// The samples from grid index `index` on (see [`Trajectory::samples_from`]).
+    pub(crate) fn starting_at(trajectory: &Trajectory, index: usize) -> Self {
+        let count = trajectory.sample_count();
+        let index = index.min(count);
+        let mut samples = Self::new(trajectory);
+        match trajectory.motion() {
+            Motion::Cartesian(c) if index > 0 => {
+                let (start_index, start_q) = c
+                    .checkpoints
+                    .iter()
+                    .rev()
+                    .find(|(i, _)| *i <= index)
+                    .map_or((0, c.start_q.clone()), |(i, q)| (*i, q.clone()));
+                samples.cursor = Some(CartesianCursor::starting_at(
+                    c.clone(),
+                    trajectory.shared_robot().clone(),
+                    trajectory.dt(),
+                    start_index,
+                    start_q,
+                ));
+                let mut skipped = Sample::empty();
+                for _ in start_index..index {
+                    if !samples.next_into(&mut skipped) {
+                        break;
+                    }
+                }
+            }
+            _ => samples.index = index,
+        }
+        samples
+    }
+
     /// The next sample written into `out`, reusing its vectors (no allocation once they have
     /// the robot's joint count); false after the last, `out` then unchanged. The same samples
     /// as [`Iterator::next`].
