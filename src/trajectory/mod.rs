@@ -38,9 +38,11 @@
 //!   eq. 9.10's first phase is q⁽ⁱ⁻¹⁾ + s·a/2·t² (not a/τ·t²); both are checked in the tests.
 //! - A stop ([`Trajectory::stop_from`]) keeps to the path: joint moves and splines brake along
 //!   the joint-space tangent, lines and arcs along the Cartesian path, within the limits.
-//! - Monitor speed changes mid-motion are not implemented; the natural way is a new time law
-//!   for the rest of the same path from the current (u, u̇), as [`Trajectory::stop_from`] does
-//!   with a brake.
+//! - Monitor speed changes mid-motion are not re-planned here: the controller follows the
+//!   trajectory on its own clock (`sim::timescale`); [`Trajectory::stop_from_scaled`] brakes a
+//!   trajectory followed faster than planned.
+//! - A Cartesian motion's check pass keeps the joints of its first 1024 samples for the
+//!   motion's run (a bounded replay; the samples after it are solved again).
 
 pub mod cartesian;
 mod cursor;
