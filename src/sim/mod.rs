@@ -141,6 +141,7 @@ const DIGIT_PAIRS: &[u8; 200] = b"\
 ///
 /// Rounding is done on integers (truncate, then compare the exact fraction with one half),
 /// which is `f64::round` (half away from zero) for |x·10⁶| < 10¹⁵ without calling libm.
+#[inline]
 fn fixed6_fast(x: f64, buffer: &mut [u8; FIXED6_FAST_LEN]) -> Option<usize> {
     let scaled = x * 1e6;
     if scaled.is_nan() || scaled.abs() >= 1e15 {
@@ -164,7 +165,8 @@ fn fixed6_fast(x: f64, buffer: &mut [u8; FIXED6_FAST_LEN]) -> Option<usize> {
     let magnitude = micros.unsigned_abs();
     let mut whole = magnitude / 1_000_000;
     // |x·10⁶| < 10¹⁵: at most 9 integer digits, 17 bytes with the sign and the decimals.
-    let integer_digits = 1 + POWERS_OF_TEN.iter().take_while(|&&p| whole >= p).count();
+    // All nine comparisons (the powers ascend): no early exit to mispredict.
+    let integer_digits = 1 + POWERS_OF_TEN.iter().filter(|&&p| whole >= p).count();
     let len = usize::from(micros < 0) + integer_digits + 7;
     let mut at = len;
     let mut decimals = (magnitude % 1_000_000) as u32;

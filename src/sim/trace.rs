@@ -196,30 +196,38 @@ impl<W: Write> Drop for TraceWriter<W> {
 
 /// Appends the text of `x` (finite), from the column's memo when `x` is its last value. An
 /// angle that prints as `-180.000000` is written `180.000000`.
+#[inline(always)]
 fn push_memo(row: &mut Vec<u8>, memo: &mut ColumnMemo, x: f64, angle: bool) {
     let bits = x.to_bits();
-    if memo.len == 0 || memo.bits != bits {
-        let Some(mut len) = fixed6_into(x, &mut memo.text) else {
-            // Too long for the buffer (|x| ≥ 10¹⁷): formatted in place, not remembered.
-            let start = row.len();
-            push_fixed6_bytes(row, x);
-            if angle && &row[start..] == b"-180.000000" {
-                row.remove(start);
-            }
-            memo.len = 0;
-            return;
-        };
-        if angle && &memo.text[..len] == b"-180.000000" {
-            memo.text.copy_within(1..len, 0);
-            len -= 1;
-        }
-        memo.bits = bits;
-        memo.len = len as u8;
+    if (memo.len == 0 || memo.bits != bits) && !refill_memo(row, memo, x, angle) {
+        return;
     }
     // The whole buffer (a fixed-size copy, no call to memcpy), then cut to the text.
     let start = row.len();
     row.extend_from_slice(&memo.text);
     row.truncate(start + usize::from(memo.len));
+}
+
+/// Formats `x` into `memo`; false when the text does not fit (|x| ≥ 10¹⁷), which is then
+/// formatted straight into `row` and not remembered.
+#[inline(never)]
+fn refill_memo(row: &mut Vec<u8>, memo: &mut ColumnMemo, x: f64, angle: bool) -> bool {
+    let Some(mut len) = fixed6_into(x, &mut memo.text) else {
+        let start = row.len();
+        push_fixed6_bytes(row, x);
+        if angle && &row[start..] == b"-180.000000" {
+            row.remove(start);
+        }
+        memo.len = 0;
+        return false;
+    };
+    if angle && &memo.text[..len] == b"-180.000000" {
+        memo.text.copy_within(1..len, 0);
+        len -= 1;
+    }
+    memo.bits = x.to_bits();
+    memo.len = len as u8;
+    true
 }
 
 /// Appends `n` in decimal, as `n.to_string()` writes it.
