@@ -96,6 +96,23 @@ pub fn push_fixed6_bytes(out: &mut Vec<u8>, x: f64) {
 
 const FIXED6_FAST_LEN: usize = 24;
 
+/// The longest text [`fixed6_into`] writes.
+pub(crate) const FIXED6_MAX_LEN: usize = FIXED6_FAST_LEN;
+
+/// [`fixed6`]`(x)` written at the start of `buffer`; its length, or `None` when the text does
+/// not fit (|x| of 10¹⁷ and more).
+pub(crate) fn fixed6_into(x: f64, buffer: &mut [u8; FIXED6_MAX_LEN]) -> Option<usize> {
+    if let Some(len) = fixed6_fast(x, buffer) {
+        return Some(len);
+    }
+    let mut text = String::with_capacity(32);
+    push_fixed6_slow(&mut text, x);
+    let bytes = text.as_bytes();
+    let target = buffer.get_mut(..bytes.len())?;
+    target.copy_from_slice(bytes);
+    Some(bytes.len())
+}
+
 /// 10¹ … 10⁹, to count integer digits.
 const POWERS_OF_TEN: [u64; 9] = [
     10,
@@ -124,6 +141,7 @@ const DIGIT_PAIRS: &[u8; 200] = b"\
 ///
 /// Rounding is done on integers (truncate, then compare the exact fraction with one half),
 /// which is `f64::round` (half away from zero) for |x·10⁶| < 10¹⁵ without calling libm.
+#[inline]
 fn fixed6_fast(x: f64, buffer: &mut [u8; FIXED6_FAST_LEN]) -> Option<usize> {
     let scaled = x * 1e6;
     if scaled.is_nan() || scaled.abs() >= 1e15 {
@@ -147,7 +165,8 @@ fn fixed6_fast(x: f64, buffer: &mut [u8; FIXED6_FAST_LEN]) -> Option<usize> {
     let magnitude = micros.unsigned_abs();
     let mut whole = magnitude / 1_000_000;
     // |x·10⁶| < 10¹⁵: at most 9 integer digits, 17 bytes with the sign and the decimals.
-    let integer_digits = 1 + POWERS_OF_TEN.iter().take_while(|&&p| whole >= p).count();
+    // All nine comparisons (the powers ascend): no early exit to mispredict.
+    let integer_digits = 1 + POWERS_OF_TEN.iter().filter(|&&p| whole >= p).count();
     let len = usize::from(micros < 0) + integer_digits + 7;
     let mut at = len;
     let mut decimals = (magnitude % 1_000_000) as u32;

@@ -6,10 +6,10 @@
 //! `-180.000000` is written `180.000000`, the one form [`clean_angle`](crate::geometry::clean_angle)
 //! also uses. `line` is a whole number. Lines end with `\n`.
 
-use std::io::{BufWriter, Write};
+use std::io::Write;
 
 use crate::geometry::{Pose, to_trans};
-use crate::sim::{OutputError, push_fixed6_bytes};
+use crate::sim::{FIXED6_MAX_LEN, OutputError, fixed6_into, push_fixed6_bytes};
 
 /// One sample of the arm's state.
 #[derive(Debug, Clone, Copy)]
@@ -39,10 +39,18 @@ pub struct ServoColumns<'a> {
 
 /// Writes a trace to any writer, buffered.
 pub struct TraceWriter<W: Write> {
-    out: BufWriter<W>,
+    /// The writer; `None` once finished.
+    out: Option<W>,
     joints: usize,
-    /// One row's bytes, reused: a row goes to `out` whole or not at all.
-    row: Vec<u8>,
+    /// Whole rows not yet given to `out` (rows are formatted straight into it; a row that
+    /// fails is cut off again, so `out` gets rows whole or not at all).
+    buffer: Vec<u8>,
+    /// Per column after `t` (joints, x..roll, hand): the last value written and its text.
+    /// Most columns repeat from row to row (a joint at rest, the orientation along a line,
+    /// the jaws), and a repeated value's text is copied instead of formatted again.
+    memo: Vec<ColumnMemo>,
+    /// The last orientation converted to yaw, pitch, roll (quaternion bits) and the angles.
+    last_rotation: Option<([u64; 4], [f64; 3])>,
     /// Whether rows carry the servo columns `m1..mn,e1..en`.
     servo_columns: bool,
 }
@@ -52,6 +60,22 @@ pub fn servo_header(joints: usize) -> String {
     let measured = (1..=joints).map(|i| format!("m{i}"));
     let errors = (1..=joints).map(|i| format!("e{i}"));
     measured.chain(errors).collect::<Vec<_>>().join(",")
+}
+
+/// The text of a column's last value, when it fitted the fast formatter's buffer.
+#[derive(Debug, Clone, Copy)]
+struct ColumnMemo {
+    bits: u64,
+    len: u8,
+    text: [u8; FIXED6_MAX_LEN],
+}
+
+impl ColumnMemo {
+    const EMPTY: ColumnMemo = ColumnMemo {
+        bits: 0,
+        len: 0,
+        text: [0; FIXED6_MAX_LEN],
+    };
 }
 
 /// The header row for a robot with `joints` joints, without the line break.
@@ -70,26 +94,26 @@ impl<W: Write> TraceWriter<W> {
     /// Starts a trace for a robot with `joints` joints and writes the header.
     pub fn new(out: W, joints: usize) -> Result<Self, OutputError> {
         let mut writer = TraceWriter {
-            out: BufWriter::with_capacity(64 * 1024, out),
+            out: Some(out),
             joints,
-            row: Vec::with_capacity(256),
+            buffer: Vec::with_capacity(BUFFER_BYTES + 1024),
+            memo: vec![ColumnMemo::EMPTY; joints + 7],
+            last_rotation: None,
             servo_columns: false,
         };
-        let head = header(joints);
-        writer.write_line(head.as_bytes())?;
+        writer.buffer.extend_from_slice(header(joints).as_bytes());
+        writer.buffer.push(b'\n');
         Ok(writer)
     }
 
-    /// A trace with the servo columns after the spec's (see the module documentation).
+    /// A trace with the servo columns `m1..mn,e1..en` (measured joints, tracking errors) after
+    /// the spec's columns.
     pub fn with_servo_columns(out: W, joints: usize) -> Result<Self, OutputError> {
-        let mut writer = TraceWriter {
-            out: BufWriter::with_capacity(64 * 1024, out),
-            joints,
-            row: Vec::with_capacity(512),
-            servo_columns: true,
-        };
-        let head = format!("{},{}", header(joints), servo_header(joints));
-        writer.write_line(head.as_bytes())?;
+        let mut writer = Self::new(out, joints)?;
+        writer.servo_columns = true;
+        writer.buffer.clear();
+        let head = format!("{},{}\n", header(joints), servo_header(joints));
+        writer.buffer.extend_from_slice(head.as_bytes());
         Ok(writer)
     }
 
@@ -101,44 +125,61 @@ impl<W: Write> TraceWriter<W> {
                 found: sample.joints.len(),
             });
         }
-        let pose = to_trans(sample.tool);
-        let mut row = std::mem::take(&mut self.row);
-        row.clear();
-        let push = |row: &mut Vec<u8>, field: &dyn Fn() -> String, x: f64, angle: bool| {
-            if !x.is_finite() {
-                return Err(OutputError::NotFinite {
+        let mut buffer = std::mem::take(&mut self.buffer);
+        let start = buffer.len();
+        let filled = self.fill_row(&mut buffer, sample);
+        if filled.is_err() {
+            buffer.truncate(start);
+        } else {
+            buffer.push(b'\n');
+        }
+        self.buffer = buffer;
+        filled?;
+        if self.buffer.len() >= BUFFER_BYTES {
+            self.flush_buffer()?;
+        }
+        Ok(())
+    }
+
+    fn fill_row(&mut self, row: &mut Vec<u8>, sample: &TraceSample<'_>) -> Result<(), OutputError> {
+        const POSE: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
+        let check = |field: &dyn Fn() -> String, x: f64| {
+            if x.is_finite() {
+                Ok(())
+            } else {
+                Err(OutputError::NotFinite {
                     what: "trace",
                     field: field(),
                     value: x,
-                });
+                })
             }
-            if !row.is_empty() {
-                row.push(b',');
-            }
-            let start = row.len();
-            push_fixed6_bytes(row, x);
-            if angle && &row[start..] == b"-180.000000" {
-                row.remove(start);
-            }
-            Ok(())
         };
-        push(&mut row, &|| "t".into(), sample.t, false)?;
+        check(&|| "t".into(), sample.t)?;
+        push_fixed6_bytes(row, sample.t);
         for (i, &j) in sample.joints.iter().enumerate() {
-            push(&mut row, &|| format!("j{}", i + 1), j, false)?;
+            check(&|| format!("j{}", i + 1), j)?;
+            row.push(b',');
+            push_memo(row, &mut self.memo[i], j, false);
         }
-        const POSE: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
+        let position = sample.tool.translation.vector;
+        let angles = self.angles(sample.tool);
+        let pose = [
+            position.x, position.y, position.z, angles[0], angles[1], angles[2],
+        ];
         for (i, &c) in pose.iter().enumerate() {
-            push(&mut row, &|| POSE[i].into(), c, i >= 3)?;
+            check(&|| POSE[i].into(), c)?;
+            row.push(b',');
+            push_memo(row, &mut self.memo[self.joints + i], c, i >= 3);
         }
-        push(&mut row, &|| "hand".into(), sample.hand, false)?;
+        check(&|| "hand".into(), sample.hand)?;
         row.push(b',');
-        push_decimal(&mut row, sample.line);
+        push_memo(row, &mut self.memo[self.joints + 6], sample.hand, false);
+        row.push(b',');
+        push_decimal(row, sample.line);
         if self.servo_columns {
-            self.push_servo_columns(&mut row, sample.servo)?;
+            self.push_servo_columns(row, sample.servo)?;
         }
-        let result = self.write_line(&row);
-        self.row = row;
-        result
+        Ok(())
     }
 
     fn push_servo_columns(
@@ -169,23 +210,87 @@ impl<W: Write> TraceWriter<W> {
         Ok(())
     }
 
-    /// Flushes the buffer and returns the writer.
-    pub fn finish(self) -> Result<W, OutputError> {
-        self.out.into_inner().map_err(|e| OutputError::Io {
-            what: "trace",
-            source: e.into_error(),
-        })
+    /// Yaw, pitch, roll of `tool` as [`to_trans`] gives them, converted again only when the
+    /// orientation changed since the last row.
+    fn angles(&mut self, tool: &Pose) -> [f64; 3] {
+        let bits = tool.rotation.coords.map(f64::to_bits);
+        let key = [bits[0], bits[1], bits[2], bits[3]];
+        if let Some((last, angles)) = self.last_rotation
+            && last == key
+        {
+            return angles;
+        }
+        let [_, _, _, yaw, pitch, roll] = to_trans(tool);
+        let angles = [yaw, pitch, roll];
+        self.last_rotation = Some((key, angles));
+        angles
     }
 
-    fn write_line(&mut self, line: &[u8]) -> Result<(), OutputError> {
-        self.out
-            .write_all(line)
-            .and_then(|_| self.out.write_all(b"\n"))
-            .map_err(|source| OutputError::Io {
-                what: "trace",
-                source,
-            })
+    /// Flushes the buffer and returns the writer.
+    pub fn finish(mut self) -> Result<W, OutputError> {
+        self.flush_buffer()?;
+        Ok(self.out.take().expect("a trace writer is finished once"))
     }
+
+    /// Gives the buffered rows to the writer.
+    fn flush_buffer(&mut self) -> Result<(), OutputError> {
+        let Some(out) = &mut self.out else {
+            return Ok(());
+        };
+        let result = out.write_all(&self.buffer);
+        self.buffer.clear();
+        result.map_err(|source| OutputError::Io {
+            what: "trace",
+            source,
+        })
+    }
+}
+
+/// Rows are given to the writer in chunks of about this many bytes.
+const BUFFER_BYTES: usize = 64 * 1024;
+
+impl<W: Write> Drop for TraceWriter<W> {
+    /// A writer dropped without [`TraceWriter::finish`] still writes its rows (errors are
+    /// lost, as with a dropped `BufWriter`).
+    fn drop(&mut self) {
+        let _ = self.flush_buffer();
+    }
+}
+
+/// Appends the text of `x` (finite), from the column's memo when `x` is its last value. An
+/// angle that prints as `-180.000000` is written `180.000000`.
+#[inline(always)]
+fn push_memo(row: &mut Vec<u8>, memo: &mut ColumnMemo, x: f64, angle: bool) {
+    let bits = x.to_bits();
+    if (memo.len == 0 || memo.bits != bits) && !refill_memo(row, memo, x, angle) {
+        return;
+    }
+    // The whole buffer (a fixed-size copy, no call to memcpy), then cut to the text.
+    let start = row.len();
+    row.extend_from_slice(&memo.text);
+    row.truncate(start + usize::from(memo.len));
+}
+
+/// Formats `x` into `memo`; false when the text does not fit (|x| ≥ 10¹⁷), which is then
+/// formatted straight into `row` and not remembered.
+#[inline(never)]
+fn refill_memo(row: &mut Vec<u8>, memo: &mut ColumnMemo, x: f64, angle: bool) -> bool {
+    let Some(mut len) = fixed6_into(x, &mut memo.text) else {
+        let start = row.len();
+        push_fixed6_bytes(row, x);
+        if angle && &row[start..] == b"-180.000000" {
+            row.remove(start);
+        }
+        memo.len = 0;
+        return false;
+    };
+    if angle && &memo.text[..len] == b"-180.000000" {
+        memo.text.copy_within(1..len, 0);
+        len -= 1;
+    }
+    memo.bits = x.to_bits();
+    memo.len = len as u8;
+    true
 }
 
 /// Appends `n` in decimal, as `n.to_string()` writes it.
