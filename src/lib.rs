@@ -19,4 +19,5 @@ pub mod parser;
 pub mod plot;
 pub mod robot;
 pub mod sim;
+pub mod suggest;
 pub mod trajectory;

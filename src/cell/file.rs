@@ -44,9 +44,10 @@ use super::colour::{COLOUR_NAMES, DEFAULT_COLOUR, colour_rgb};
 use super::error::CellFileError;
 use super::layout::Upright;
 use super::rules::{self, Spans};
-use super::walk::{Ctx, entry, nearest, span};
+use super::walk::{Ctx, entry, span};
 use super::{Cell, CellBox, Obstacle, ScriptedInput, Sensor, SensorKind, Table};
 use crate::geometry::{Pose, rpy};
+use crate::suggest::nearest_key;
 
 /// Mass of a box whose file gives none, kg (a 50 mm wooden cube is about 0.08 kg).
 pub const DEFAULT_BOX_MASS: f64 = 0.1;
@@ -334,7 +335,7 @@ impl Ctx<'_> {
                 let text = self.string("colour", &format!("`colour` of {where_}"), v)?;
                 if colour_rgb(text).is_none() {
                     let names: Vec<&str> = COLOUR_NAMES.iter().map(|(n, _)| *n).collect();
-                    let hint = match nearest(text, &names) {
+                    let hint = match nearest_key(text, &names) {
                         Some(guess) => format!("did you mean \"{guess}\"? "),
                         None => String::new(),
                     };
@@ -410,7 +411,7 @@ impl Ctx<'_> {
             "part_present" => PART_PRESENT_KEYS,
             "proximity" => SENSOR_KEYS,
             _ => {
-                let help = match nearest(&kind_word, SENSOR_KINDS) {
+                let help = match nearest_key(&kind_word, SENSOR_KINDS) {
                     Some(guess) => format!(
                         "did you mean \"{guess}\"? a sensor kind is \"force\" (FORCE(), N), \"part_present\" (HELD()) or \"proximity\" (PROXIMITY(), mm)"
                     ),

@@ -10,6 +10,7 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 use super::error::{CellFileError, CellSource};
+use crate::suggest::nearest_key;
 
 pub(super) type Value<'i> = Spanned<DeValue<'i>>;
 
@@ -26,33 +27,6 @@ pub(super) fn entry<'t, 'i>(
         .iter()
         .find(|(k, _)| k.get_ref().as_ref() == key)
         .map(|(k, v)| (k.span(), v))
-}
-
-/// Edit distance between two short strings, for "did you mean" help.
-pub(super) fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = diagonal + usize::from(ca != cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(diagonal + 1);
-        }
-    }
-    row[b.len()]
-}
-
-/// The known word nearest to `word`, if it is close enough to be a likely typo.
-pub(super) fn nearest<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
-    let lower = word.to_ascii_lowercase();
-    known
-        .iter()
-        .map(|k| (edit_distance(&lower, k), *k))
-        .filter(|(distance, k)| *distance <= 2.max(k.len() / 3))
-        .min_by_key(|(distance, _)| *distance)
-        .map(|(_, k)| k)
 }
 
 /// A TOML type with its article, for messages.
@@ -96,7 +70,7 @@ impl Ctx<'_> {
                 continue;
             }
             let list = known.join(", ");
-            let help = match (elsewhere(name), nearest(name, known)) {
+            let help = match (elsewhere(name), nearest_key(name, known)) {
                 (Some(why), _) => format!("{why}; known keys here: {list}"),
                 (None, Some(guess)) => format!("did you mean `{guess}`? known keys here: {list}"),
                 (None, None) => format!("known keys here: {list}"),
@@ -363,17 +337,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn edit_distance_counts_single_edits() {
-        assert_eq!(edit_distance("colour", "colour"), 0);
-        assert_eq!(edit_distance("color", "colour"), 1);
-        assert_eq!(edit_distance("", "abc"), 3);
-    }
-
-    #[test]
     fn nearest_key_suggestion() {
         let keys = ["name", "size", "xyz", "rpy", "mass", "colour"];
-        assert_eq!(nearest("color", &keys), Some("colour"));
-        assert_eq!(nearest("Mass", &keys), Some("mass"));
-        assert_eq!(nearest("weight", &keys), None);
+        assert_eq!(nearest_key("color", &keys), Some("colour"));
+        assert_eq!(nearest_key("Mass", &keys), Some("mass"));
+        assert_eq!(nearest_key("weight", &keys), None);
     }
 }

@@ -13,35 +13,7 @@ pub const MAX_EXPRESSION_DEPTH: usize = 32;
 /// `a + b + c ...` is as deep as it is long), so tree walkers cannot overflow the stack.
 pub const MAX_LINE_OPERATORS: usize = 256;
 
-/// Edit distance between two words, ignoring ASCII case: Levenshtein with adjacent
-/// transpositions counted as one edit (optimal string alignment), because swapped letters are
-/// the commonest typo (`MVOE`).
-pub fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<u8> = a.bytes().map(|byte| byte.to_ascii_uppercase()).collect();
-    let b: Vec<u8> = b.bytes().map(|byte| byte.to_ascii_uppercase()).collect();
-    let width = b.len() + 1;
-    // distances[i * width + j] = distance between a[..i] and b[..j].
-    let mut distances = vec![0usize; (a.len() + 1) * width];
-    for i in 0..=a.len() {
-        distances[i * width] = i;
-    }
-    for (j, slot) in distances.iter_mut().enumerate().take(width) {
-        *slot = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (distances[(i - 1) * width + j] + 1)
-                .min(distances[i * width + j - 1] + 1)
-                .min(distances[(i - 1) * width + j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(distances[(i - 2) * width + j - 2] + 1);
-            }
-            distances[i * width + j] = best;
-        }
-    }
-    distances[a.len() * width + b.len()]
-}
+pub use crate::suggest::edit_distance;
 
 /// The candidate nearest to `word`, if it is close enough to be a likely misspelling: at most
 /// one edit for short words, two for words of five letters or more.
@@ -134,17 +106,6 @@ pub fn expression_depth(tokens: &[(Token<'_>, crate::ast::Span)]) -> (usize, usi
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn edit_distance_matches_hand_counts() {
-        // MOVE -> MOVES: one insertion; DELAY -> DEPART: L/P, A/A, Y/RT: three edits.
-        assert_eq!(edit_distance("MOVE", "MOVES"), 1);
-        assert_eq!(edit_distance("DELAY", "DEPART"), 3);
-        assert_eq!(edit_distance("", "ABC"), 3);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        // A swap of adjacent letters is one edit.
-        assert_eq!(edit_distance("MVOE", "move"), 1);
-    }
 
     #[test]
     fn nearest_keyword_suggests_likely_misspellings_only() {

@@ -16,6 +16,7 @@ use toml::de::{DeTable, DeValue};
 use super::error::{RobotFileError, RobotSource};
 use super::{DhConvention, Joint, JointKind, Robot, ServoParams};
 use crate::geometry::{Pose, rpy};
+use crate::suggest::nearest_key;
 
 /// Maximum joint velocity of a revolute joint whose file omits `max_velocity`, deg/s.
 pub const DEFAULT_REVOLUTE_MAX_VELOCITY: f64 = 180.0;
@@ -150,32 +151,6 @@ fn entry<'t, 'i>(table: &'t DeTable<'i>, key: &str) -> Option<(Range<usize>, &'t
         .map(|(k, v)| (k.span(), v))
 }
 
-/// Edit distance between two short strings, for "did you mean" help.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = diagonal + usize::from(ca != cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(diagonal + 1);
-        }
-    }
-    row[b.len()]
-}
-
-fn nearest<'k>(key: &str, known: &[&'k str]) -> Option<&'k str> {
-    let lower = key.to_ascii_lowercase();
-    known
-        .iter()
-        .map(|k| (edit_distance(&lower, k), *k))
-        .filter(|(distance, k)| *distance <= 2.max(k.len() / 3))
-        .min_by_key(|(distance, _)| *distance)
-        .map(|(_, k)| k)
-}
-
 impl Ctx<'_> {
     fn src(&self) -> RobotSource {
         Arc::new(NamedSource::new(&*self.file, self.text.to_owned()).with_language("toml"))
@@ -193,7 +168,7 @@ impl Ctx<'_> {
                 continue;
             }
             let list = known.join(", ");
-            let help = match nearest(name, known) {
+            let help = match nearest_key(name, known) {
                 Some(guess) => format!("did you mean `{guess}`? known keys here: {list}"),
                 None => format!("known keys here: {list}"),
             };
@@ -686,17 +661,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn edit_distance_counts_single_edits() {
-        assert_eq!(edit_distance("alpha", "alpha"), 0);
-        assert_eq!(edit_distance("alpah", "alpha"), 2);
-        assert_eq!(edit_distance("limit", "limits"), 1);
-        assert_eq!(edit_distance("", "abc"), 3);
-    }
-
-    #[test]
     fn nearest_key_suggestion() {
-        assert_eq!(nearest("alfa", JOINT_KEYS), Some("alpha"));
-        assert_eq!(nearest("max_speed", JOINT_KEYS), None);
-        assert_eq!(nearest("Limits", JOINT_KEYS), Some("limits"));
+        assert_eq!(nearest_key("alfa", JOINT_KEYS), Some("alpha"));
+        assert_eq!(nearest_key("max_speed", JOINT_KEYS), None);
+        assert_eq!(nearest_key("Limits", JOINT_KEYS), Some("limits"));
     }
 }
