@@ -17,6 +17,7 @@ pub mod lexer;
 pub mod monitor;
 pub mod parser;
 pub mod plot;
+pub mod rng;
 pub mod robot;
 pub mod sim;
 pub mod suggest;

@@ -12,7 +12,7 @@
 //! deterministic and a run without it draws nothing.
 
 use crate::cell::{Sensor, SensorKind};
-use crate::interp::functions::{RandomSource, SplitMix64};
+use crate::rng::{RandomSource, SplitMix64};
 
 /// `x` rounded to the nearest multiple of `resolution` (halves away from zero); `x` itself for
 /// a resolution of 0 (or less: an exact sensor).

@@ -4,42 +4,7 @@ use crate::interp::error::ValueError;
 use crate::interp::ops::real_mod;
 use crate::interp::value::Value;
 
-/// A source of pseudo-random numbers for RANDOM. Runs are deterministic because the
-/// interpreter owns one seeded source and passes it in.
-pub trait RandomSource {
-    /// The next number, uniformly distributed in [0, 1).
-    fn next_unit(&mut self) -> f64;
-}
-
-/// SplitMix64 (Steele, Lea, Flood 2014; the seeding generator of Vigna's xoshiro family): tiny,
-/// fast and fully determined by its 64-bit seed, which is all RANDOM needs.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    /// A generator started from `seed`.
-    pub fn new(seed: u64) -> Self {
-        SplitMix64 { state: seed }
-    }
-
-    /// The next raw 64-bit output.
-    pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-}
-
-impl RandomSource for SplitMix64 {
-    fn next_unit(&mut self) -> f64 {
-        // The top 53 bits give every double in [0, 1) that is a multiple of 2^-53.
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-}
+pub use crate::rng::{RandomSource, SplitMix64};
 
 /// Sine of an angle in degrees; exact (0, 1, -1) at multiples of 90 degrees.
 pub fn sin_deg(deg: f64) -> f64 {

@@ -6,6 +6,7 @@
 //! scale L (prismatic), and position errors are divided by L too, so that the normal equations
 //! are well scaled whatever the arm's size: a 1 mm error weighs like a 1/L rad error.
 
+use crate::rng::{RandomSource, SplitMix64};
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::super::jacobian::jacobian_into;
@@ -175,22 +176,17 @@ pub(crate) fn solve_from(
     }
 }
 
-/// A deterministic pseudo-random generator (SplitMix64) for restart seeds, so that a solve is
-/// reproducible run to run.
-pub(crate) struct SeedGenerator(u64);
+/// A deterministic pseudo-random generator for restart seeds ([`SplitMix64`] from a fixed
+/// seed), so that a solve is reproducible run to run.
+pub(crate) struct SeedGenerator(SplitMix64);
 
 impl SeedGenerator {
     pub fn new() -> SeedGenerator {
-        SeedGenerator(0x9E37_79B9_7F4A_7C15)
+        SeedGenerator(SplitMix64::new(0x9E37_79B9_7F4A_7C15))
     }
 
     fn next_unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
+        self.0.next_unit()
     }
 
     /// A joint vector uniformly within the limits (revolute ranges wider than a turn are
