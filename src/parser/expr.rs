@@ -142,9 +142,9 @@ fn call(
         state.push(unknown_function(&function));
     }
     if builtin != Some(Builtin::Encode) {
-        let place = format!("an argument of {}", function.text.to_ascii_uppercase());
+        let place = || format!("an argument of {}", function.text.to_ascii_uppercase());
         for arg in &mut args {
-            super::format_spec::misplace(arg, &place, state);
+            super::format_spec::misplace(arg, place, state);
         }
     }
     Expr::new(

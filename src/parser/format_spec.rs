@@ -102,14 +102,15 @@ pub(crate) fn format_node(
     }
 }
 
-/// Reports a format specifier outside TYPE and `$ENCODE` (`where_` says where it is) and turns
-/// it into an error node.
-pub(crate) fn misplace(expr: &mut Expr, where_: &str, notes: &mut Vec<SyntaxError>) {
+/// Reports a format specifier outside TYPE and `$ENCODE` and turns it into an error node.
+/// `where_` words the place ("an operand of MOVE"); it is called only for a misplaced format, so
+/// the common case (no format) builds no text.
+pub(crate) fn misplace(expr: &mut Expr, where_: impl Fn() -> String, notes: &mut Vec<SyntaxError>) {
     if matches!(expr.kind, ExprKind::Format(_)) {
         notes.push(
             SyntaxError::new(
                 Code::MisplacedFormat,
-                format!("a format specifier cannot be {where_}"),
+                format!("a format specifier cannot be {}", where_()),
                 expr.span,
                 "format specifier",
             )

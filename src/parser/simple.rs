@@ -16,9 +16,9 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             until,
         } = operands;
         if keyword != Kw::Type {
-            let place = format!("an operand of {keyword}");
+            let place = || format!("an operand of {keyword}");
             for arg in args.iter_mut().flatten() {
-                super::format_spec::misplace(arg, &place, self.errors);
+                super::format_spec::misplace(arg, place, self.errors);
             }
         }
         let motion = matches!(
