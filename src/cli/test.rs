@@ -1,6 +1,6 @@
 //! `rpl test [PATH...] [--bless] [--only NAME]`: golden-file regression tests of programs' traces
-//! (see [`crate::golden`]). Prints a line per test and a final `N passed, M failed[, K skipped]`.
-//! Exit status 0 when every test passed (or was blessed/skipped), 1 on any failure, 2 for a bad
+//! (see [`crate::golden`]). Prints a line per test and a final `N passed, M failed`.
+//! Exit status 0 when every test passed (or was blessed), 1 on any failure, 2 for a bad
 //! path, `--only` naming no test, or no test found at all.
 
 use std::io::Write;

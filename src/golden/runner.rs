@@ -32,8 +32,6 @@ pub enum Outcome {
     Passed { samples: usize, duration: f64 },
     /// A difference, or the program could not run: the report, lines indented by two spaces.
     Failed { report: String },
-    /// Not run, and why.
-    Skipped { reason: String },
     /// Golden files written.
     Blessed { written: Vec<PathBuf> },
 }
@@ -68,19 +66,10 @@ impl Summary {
         self.count(|o| matches!(o, Outcome::Failed { .. }))
     }
 
-    /// Tests skipped.
-    pub fn skipped(&self) -> usize {
-        self.count(|o| matches!(o, Outcome::Skipped { .. }))
-    }
-
-    /// The final line: `N passed, M failed` (`N blessed` with `--bless`), `, K skipped` where some were.
+    /// The final line: `N passed, M failed` (`N blessed` with `--bless`).
     pub fn totals(&self) -> String {
         let verb = if self.blessed { "blessed" } else { "passed" };
-        let mut line = format!("{} {verb}, {} failed", self.passed(), self.failed());
-        if self.skipped() > 0 {
-            line.push_str(&format!(", {} skipped", self.skipped()));
-        }
-        line
+        format!("{} {verb}, {} failed", self.passed(), self.failed())
     }
 }
 
@@ -92,7 +81,6 @@ impl fmt::Display for TestResult {
                 writeln!(f, "ok      {program} ({samples} samples, {duration:.3} s)")
             }
             Outcome::Failed { report } => write!(f, "FAILED  {program}\n{report}"),
-            Outcome::Skipped { reason } => writeln!(f, "skipped {program}: {reason}"),
             Outcome::Blessed { written } => {
                 let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
                 writeln!(f, "blessed {program}: wrote {}", names.join(", "))
