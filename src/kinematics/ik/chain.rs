@@ -98,9 +98,9 @@ pub(crate) fn times_rx_right_angle(m: &Rotation3<f64>, sign: f64) -> Rotation3<f
     Rotation3::from_matrix_unchecked(out)
 }
 
-/// `m · Rz(deg)`: the product with [`rz`] without its zero terms (the third column is kept).
-pub(crate) fn times_rz(m: &Rotation3<f64>, deg: f64) -> Rotation3<f64> {
-    let (s, c) = sin_cos_deg(deg);
+/// `m · Rz(θ)` for θ given by its sine `s` and cosine `c`: the product with [`rz`] without
+/// its zero terms (the third column is kept).
+pub(crate) fn times_rz(m: &Rotation3<f64>, s: f64, c: f64) -> Rotation3<f64> {
     let a = m.matrix();
     let mut out = *a;
     out.set_column(0, &(a.column(0) * c + a.column(1) * s));

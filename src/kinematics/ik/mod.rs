@@ -33,6 +33,7 @@ mod chain;
 mod numeric;
 mod parallel;
 mod puma;
+mod puma_branch;
 
 use std::fmt;
 
@@ -391,7 +392,7 @@ impl BranchIk {
         }
         if let (Shape::Puma(shape), Some(shoulder), Some(elbow), Some(wrist)) =
             (&self.shape, config.shoulder, config.elbow, config.wrist)
-            && let Some(raw) = puma::solve_one(
+            && let Some(raw) = puma_branch::solve_one(
                 shape,
                 &self.flange_target(target),
                 seed,

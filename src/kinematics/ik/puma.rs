@@ -15,9 +15,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::chain::{
-    StdChain, is_zero, right_angle_sign, rx, rz, times_rx_right_angle, times_rz, wrap_deg,
-};
+use super::chain::{StdChain, is_zero, right_angle_sign, rx, rz, times_rx_right_angle, wrap_deg};
 use super::{ArmConfig, Candidate, Elbow, Shoulder, Wrist};
 use crate::kinematics::IkError;
 use crate::robot::JointKind;
@@ -25,31 +23,33 @@ use crate::robot::JointKind;
 /// The parameters of a PUMA-type chain that the closed form uses.
 #[derive(Debug, Clone)]
 pub(crate) struct PumaShape {
-    s1: f64,
-    s5: f64,
-    a1: f64,
-    d1: f64,
+    pub(super) s1: f64,
+    pub(super) s5: f64,
+    pub(super) a1: f64,
+    pub(super) d1: f64,
     /// d₂ + d₃: the shoulder offset along z₁.
-    offset: f64,
-    a2: f64,
+    pub(super) offset: f64,
+    pub(super) a2: f64,
     /// The forearm as a planar vector in frame 2: (a₃, −s₃·d₄).
-    forearm: (f64, f64),
-    d6: f64,
-    alpha6: f64,
+    pub(super) forearm: (f64, f64),
+    pub(super) d6: f64,
+    pub(super) alpha6: f64,
     /// θ offsets, degrees.
-    theta0: [f64; 6],
+    pub(super) theta0: [f64; 6],
     /// Signs of α₃ and α₄ (±90°).
-    s3: f64,
-    s4: f64,
-    /// Constants of the one-branch solve: the forearm's angle atan2(−s₃d₄, a₃) (rad) and
-    /// length, and Rx(−α₆).
-    forearm_angle: f64,
-    forearm_length: f64,
-    rx_minus_alpha6: Rotation3<f64>,
+    pub(super) s3: f64,
+    pub(super) s4: f64,
+    /// Constants of the one-branch solve (`puma_branch.rs`): the forearm's angle
+    /// atan2(−s₃d₄, a₃) (rad), its sine and cosine, its length, and Rx(−α₆) unless α₆ = 0.
+    pub(super) forearm_angle: f64,
+    pub(super) forearm_sin: f64,
+    pub(super) forearm_cos: f64,
+    pub(super) forearm_length: f64,
+    pub(super) rx_minus_alpha6: Option<Rotation3<f64>>,
 }
 
 /// Tolerance on cosines before they count as out of range (rounding at the reach boundary).
-const COS_SLACK: f64 = 1e-12;
+pub(super) const COS_SLACK: f64 = 1e-12;
 
 pub(crate) fn detect(chain: &StdChain) -> Option<PumaShape> {
     let r = &chain.rows;
@@ -85,105 +85,10 @@ pub(crate) fn detect(chain: &StdChain) -> Option<PumaShape> {
         s3,
         s4,
         forearm_length: forearm.0.hypot(forearm.1),
-        rx_minus_alpha6: rx(-r[5].alpha),
+        forearm_sin: forearm.1 / forearm.0.hypot(forearm.1),
+        forearm_cos: forearm.0 / forearm.0.hypot(forearm.1),
+        rx_minus_alpha6: (!super::chain::angle_is(r[5].alpha, 0.0)).then(|| rx(-r[5].alpha)),
     })
-}
-
-/// The one solution (joint values in degrees, wrapped to (−180°, 180°]) with the configuration
-/// (`shoulder`, `elbow`, `wrist`), or `None` when the pose has none (only one wrist solution
-/// at θ₅ = 0). The same computation as [`solve`] restricted to one branch, with the same
-/// labels (computed from the same quantities), but only that branch's trigonometry: one θ₁,
-/// one elbow, R₀₃ straight from the angles (α₂ = 0, so R₀₃ = Rz(θ₁)·Rx(α₁)·Rz(θ₂ + θ₃)·Rx(α₃))
-/// and one wrist. `hint` gives the joints left free at a singularity, as in [`solve`].
-pub(crate) fn solve_one(
-    shape: &PumaShape,
-    flange: &nalgebra::Isometry3<f64>,
-    hint: &[f64],
-    (want_shoulder, want_elbow, want_wrist): (Shoulder, Elbow, Wrist),
-) -> Result<Option<[f64; 6]>, IkError> {
-    let m6 = flange.rotation.to_rotation_matrix() * shape.rx_minus_alpha6;
-    let z5 = m6 * Vector3::z();
-    let wc = flange.translation.vector - shape.d6 * z5;
-    let hint_theta = |i: usize| hint.get(i).copied().unwrap_or(0.0) + shape.theta0[i];
-    let shoulders = shoulder_angles(shape.s1, shape.offset, &wc, hint_theta(0).to_radians())?;
-    // The first is the righty one, up to rounding where the reach is 0: check, as `solve` labels.
-    let mut chosen = None;
-    for theta1 in shoulders {
-        let (s1, c1) = theta1.sin_cos();
-        let reach = c1 * wc.x + s1 * wc.y;
-        let shoulder = if reach >= 0.0 {
-            Shoulder::Righty
-        } else {
-            Shoulder::Lefty
-        };
-        if shoulder == want_shoulder {
-            chosen = Some((theta1, c1, s1, reach));
-            break;
-        }
-    }
-    let Some((theta1, c1, s1, reach)) = chosen else {
-        return Ok(None);
-    };
-    let vx = reach - shape.a1;
-    let vy = shape.s1 * (wc.z - shape.d1);
-    let (theta2, theta3) = match elbow_one(shape, vx, vy, want_elbow)? {
-        Some(angles) => angles,
-        None => return Ok(None),
-    };
-    let mut q = [0.0; 6];
-    q[0] = theta1.to_degrees() - shape.theta0[0];
-    q[1] = theta2.to_degrees() - shape.theta0[1];
-    q[2] = theta3.to_degrees() - shape.theta0[2];
-    let rz1 =
-        Rotation3::from_matrix_unchecked(Matrix3::new(c1, -s1, 0.0, s1, c1, 0.0, 0.0, 0.0, 1.0));
-    let r01 = times_rx_right_angle(&rz1, shape.s1);
-    let r03 = times_rx_right_angle(&times_rz(&r01, (theta2 + theta3).to_degrees()), shape.s3);
-    let m = r03.transpose() * m6;
-    let (wrists, count) = wrist_angles(shape, &m, hint_theta(3));
-    for wrist_q in &wrists[..count] {
-        if wrist_label(wrist_q[1]) == want_wrist {
-            q[3..].copy_from_slice(wrist_q);
-            return Ok(Some(q.map(wrap_deg)));
-        }
-    }
-    Ok(None)
-}
-
-/// [`elbow_angles`] for one elbow: the (θ₂, θ₃) labelled `want` by [`arm_labels`]'s rule, with
-/// the reach errors of [`elbow_angles`].
-fn elbow_one(
-    shape: &PumaShape,
-    vx: f64,
-    vy: f64,
-    want: Elbow,
-) -> Result<Option<(f64, f64)>, IkError> {
-    let a2 = shape.a2;
-    let l3 = shape.forearm_length;
-    let rho = vx.hypot(vy);
-    let c = (rho * rho - a2 * a2 - l3 * l3) / (2.0 * a2 * l3);
-    if c > 1.0 + COS_SLACK {
-        return Err(IkError::OutOfReach {
-            excess_mm: rho - (a2.abs() + l3),
-        });
-    }
-    if c < -1.0 - COS_SLACK {
-        return Err(IkError::TooClose {
-            deficit_mm: (a2.abs() - l3).abs() - rho,
-        });
-    }
-    let psi = c.clamp(-1.0, 1.0).acos();
-    let side = if vx >= 0.0 { 1.0 } else { -1.0 };
-    for psi in [psi, -psi] {
-        let theta3 = psi - shape.forearm_angle;
-        // `arm_labels` with ψ = θ₃ + forearm angle, as `solve` passes it.
-        let above = -shape.s1 * a2.signum() * (theta3 + shape.forearm_angle).sin() * side > 0.0;
-        let elbow = if above { Elbow::Above } else { Elbow::Below };
-        if elbow == want {
-            let theta2 = vy.atan2(vx) - (l3 * psi.sin()).atan2(a2 + l3 * psi.cos());
-            return Ok(Some((theta2, theta3)));
-        }
-    }
-    Ok(None)
 }
 
 /// Every solution (up to 8) for a flange pose, in the chain's base frame. `hint` supplies the
