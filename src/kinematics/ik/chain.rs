@@ -90,16 +90,25 @@ pub(crate) fn rx(deg: f64) -> Rotation3<f64> {
 
 /// `m · Rx(sign · 90°)` with `sign` = ±1: the same as the product with [`rx`] (whose entries
 /// are then exactly 0 and ±1), as a permutation and negation of columns.
+#[inline]
 pub(crate) fn times_rx_right_angle(m: &Rotation3<f64>, sign: f64) -> Rotation3<f64> {
     let a = m.matrix();
-    let mut out = *a;
-    out.set_column(1, &(a.column(2) * sign));
-    out.set_column(2, &(a.column(1) * -sign));
-    Rotation3::from_matrix_unchecked(out)
+    Rotation3::from_matrix_unchecked(Matrix3::new(
+        a[(0, 0)],
+        a[(0, 2)] * sign,
+        -a[(0, 1)] * sign,
+        a[(1, 0)],
+        a[(1, 2)] * sign,
+        -a[(1, 1)] * sign,
+        a[(2, 0)],
+        a[(2, 2)] * sign,
+        -a[(2, 1)] * sign,
+    ))
 }
 
 /// `m · Rz(θ)` for θ given by its sine `s` and cosine `c`: the product with [`rz`] without
 /// its zero terms (the third column is kept).
+#[inline]
 pub(crate) fn times_rz(m: &Rotation3<f64>, s: f64, c: f64) -> Rotation3<f64> {
     let a = m.matrix();
     let mut out = *a;

@@ -13,6 +13,7 @@ use super::chain::{times_rx_right_angle, times_rz, wrap_deg};
 use super::puma::{COS_SLACK, PumaShape};
 use super::{Elbow, Shoulder, Wrist};
 use crate::kinematics::IkError;
+use crate::kinematics::atan2;
 use crate::kinematics::fk::sin_cos_deg;
 
 /// An angle with its sine and cosine.
@@ -28,7 +29,7 @@ impl Angle {
     fn of(x: f64, y: f64) -> Angle {
         let length = (x * x + y * y).sqrt();
         Angle {
-            rad: y.atan2(x),
+            rad: atan2(y, x),
             sin: y / length,
             cos: x / length,
         }
@@ -144,7 +145,7 @@ fn shoulder(
             -(sin_phi * cos_delta + cos_phi * sin_delta),
         );
         [ahead, behind].map(|(cos, sin)| Angle {
-            rad: sin.atan2(cos),
+            rad: atan2(sin, cos),
             sin,
             cos,
         })
@@ -228,7 +229,7 @@ fn wrist(
     } else {
         (
             Angle {
-                rad: y.atan2(x),
+                rad: atan2(y, x),
                 sin: y / horizontal,
                 cos: x / horizontal,
             },
@@ -241,7 +242,7 @@ fn wrist(
     let theta5 = Angle::of(-shape.s5 * k_z.y, shape.s5 * k_z.x);
     let b = times_rx_right_angle(&rz(theta5.sin, theta5.cos), shape.s5);
     let n_x = b.transpose() * k_x;
-    let theta6_deg = n_x.y.atan2(n_x.x).to_degrees();
+    let theta6_deg = atan2(n_x.y, n_x.x).to_degrees();
     let theta4_deg = theta4.rad.to_degrees();
     let theta5_deg = theta5.rad.to_degrees();
     let first = [
