@@ -1,13 +1,21 @@
 //! Speed of the interpreter and the simulated controller: the tower program (programs/tower.rpl
 //! in the tower cell, 20.7 s of simulated time, 5173 control periods) run to the end with its
-//! trace written to a file. Target: at least 5,000 times faster than real time, i.e. one run in
-//! under 4.1 ms.
+//! trace written to a file by a worker thread (`TraceThread`, as `rpl run --trace` does).
+//! Target: at least 5,000 times faster than real time in wall-clock time, i.e. one run in under
+//! 4.1 ms wall, on a machine with a free second core for the trace's thread (on a loaded
+//! machine the wall time includes waiting for a core).
+//!
+//! Besides criterion's wall time per run it prints the mean wall time of 200 runs with the
+//! real-time factor, and the process's CPU time per run over all threads (the trace worker's
+//! too; Linux only, skipped elsewhere): the work done, whichever core did it.
+
+use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
 use rpl::interp::{BufferHost, EngineOptions, RunOutcome, load};
 use rpl::robot::load_robot;
-use rpl::sim::TraceFile;
+use rpl::sim::TraceThread;
 
 fn tower(c: &mut Criterion) {
     let source =
@@ -28,40 +36,53 @@ fn tower(c: &mut Criterion) {
             .controller_mut()
             .set_cell(rpl::cell::builtin_cell("tower").unwrap());
         let file = std::fs::File::create(&path).unwrap();
-        let sink = TraceFile::new(file, robot.dof()).unwrap();
+        let sink = TraceThread::spawn(file, robot.dof(), false).unwrap();
         engine.controller_mut().set_trace_sink(Box::new(sink));
         engine.start(None, Vec::new()).unwrap();
         let mut host = BufferHost::default();
         let outcome = engine.run_to_end(&mut host, 10_000_000);
         assert!(matches!(outcome, RunOutcome::Finished(_)));
+        // Joins the trace's thread: the run's wall time includes writing the whole trace.
         engine.controller_mut().finish_output().unwrap();
         engine.controller().time()
     };
     let simulated = run();
     eprintln!("tower: {simulated:.3} s simulated per run");
-    // CPU time per run besides criterion's wall time: on a shared machine the wall time
-    // includes waiting for a core. Linux only (the thread's schedstat); skipped elsewhere.
-    if let Some(before) = cpu_ns() {
-        const RUNS: u32 = 200;
-        for _ in 0..RUNS {
-            run();
-        }
-        if let Some(after) = cpu_ns() {
-            let per_run = (after - before) as f64 / f64::from(RUNS) / 1e6;
-            eprintln!(
-                "tower: {per_run:.3} ms CPU per run ({RUNS} runs), {:.0}x real time",
-                simulated / (per_run / 1e3)
-            );
-        }
+    const RUNS: u32 = 200;
+    let cpu_before = process_cpu_s();
+    let started = Instant::now();
+    for _ in 0..RUNS {
+        run();
+    }
+    let wall = started.elapsed().as_secs_f64() / f64::from(RUNS);
+    eprintln!(
+        "tower: {:.3} ms wall per run (mean of {RUNS}), {:.0}x real time",
+        wall * 1e3,
+        simulated / wall
+    );
+    if let (Some(before), Some(after)) = (cpu_before, process_cpu_s()) {
+        let per_run = (after - before) / f64::from(RUNS);
+        eprintln!(
+            "tower: {:.3} ms CPU per run over all threads ({RUNS} runs)",
+            per_run * 1e3
+        );
     }
     c.bench_function("run tower.rpl with trace file", |b| b.iter(run));
     let _ = std::fs::remove_file(&path);
 }
 
-/// CPU time of this thread so far, ns.
-fn cpu_ns() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().next()?.parse().ok()
+/// CPU time (user + system) of this process so far over all its threads, joined ones
+/// included, s: fields 14 and 15 of /proc/self/stat, in clock ticks of 1/100 s (USER_HZ,
+/// which Linux fixes at 100 on x86 and ARM). Linux only; `None` elsewhere.
+fn process_cpu_s() -> Option<f64> {
+    const TICKS_PER_S: f64 = 100.0;
+    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let after_name = &text[text.rfind(')')? + 1..];
+    let mut fields = after_name.split_whitespace().skip(11);
+    let user: u64 = fields.next()?.parse().ok()?;
+    let system: u64 = fields.next()?.parse().ok()?;
+    Some((user + system) as f64 / TICKS_PER_S)
 }
 
 criterion_group!(benches, tower);

@@ -11,7 +11,7 @@ use crate::cell::{DEFAULT_CELL, load_cell};
 use crate::fsutil::write_atomic;
 use crate::interp::{EngineOptions, Finish, Host, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
-use crate::sim::{EventFile, ServoMode, SharedBuffer, TraceFile};
+use crate::sim::{EventFile, ServoMode, SharedBuffer, SyncBuffer, TraceThread};
 
 /// Steps a run may take before it is stopped as runaway (`rpl::runtime::step_budget`).
 pub const STEP_BUDGET: u64 = 50_000_000;
@@ -137,14 +137,13 @@ pub fn run(args: Args) -> Status {
         eprint_diagnostic(&err);
         return Status::BadInput;
     }
-    let trace_buffer = SharedBuffer::default();
+    // The trace is formatted on a worker thread (hence the Send buffer); the file is written
+    // atomically at the end.
+    let trace_buffer = SyncBuffer::default();
     let events_buffer = SharedBuffer::default();
     if args.trace.is_some() {
-        let sink = match servo {
-            ServoMode::Ideal => TraceFile::new(trace_buffer.clone(), joints),
-            ServoMode::Pid => TraceFile::with_servo_columns(trace_buffer.clone(), joints),
-        };
-        match sink {
+        let servo_columns = servo == ServoMode::Pid;
+        match TraceThread::spawn(trace_buffer.clone(), joints, servo_columns) {
             Ok(sink) => engine.controller_mut().set_trace_sink(Box::new(sink)),
             Err(err) => {
                 eprint_diagnostic(&err);
@@ -192,12 +191,12 @@ pub fn run(args: Args) -> Status {
         eprint_diagnostic(&err);
         status = Status::Failed;
     }
-    for (path, buffer, what) in [
-        (&args.trace, &trace_buffer, "trace"),
-        (&args.events, &events_buffer, "events"),
+    for (path, bytes, what) in [
+        (&args.trace, trace_buffer.bytes(), "trace"),
+        (&args.events, events_buffer.bytes(), "events"),
     ] {
         if let Some(path) = path
-            && let Err(err) = write_atomic(path, &buffer.bytes())
+            && let Err(err) = write_atomic(path, &bytes)
         {
             eprintln!(
                 "rpl run: cannot write the {what} to {}: {err}",

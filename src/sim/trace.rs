@@ -187,7 +187,14 @@ impl<W: Write> TraceWriter<W> {
         row: &mut Vec<u8>,
         servo: Option<ServoColumns<'_>>,
     ) -> Result<(), OutputError> {
-        let found = servo.map_or(0, |s| s.measured.len().min(s.error.len()));
+        // Both must have a column per joint (the first that does not is reported).
+        let found = servo.map_or(0, |s| {
+            if s.measured.len() != self.joints {
+                s.measured.len()
+            } else {
+                s.error.len()
+            }
+        });
         let Some(servo) = servo.filter(|_| found == self.joints) else {
             return Err(OutputError::JointCount {
                 expected: self.joints,

@@ -1,0 +1,533 @@
+//! A trace sink that formats and writes the CSV on a worker thread, so the control loop goes on
+//! while rows are turned into text (on a machine with a free core the run's wall time loses the
+//! formatting and the `write` calls).
+//!
+//! The caller's thread checks each sample exactly as [`TraceWriter::write`] would (joint count,
+//! finite numbers, the servo columns), so an invalid sample is refused at that sample with the
+//! same error, and copies the row's raw numbers into a batch. Full batches go to the worker over
+//! a bounded channel; the worker rebuilds each [`TraceSample`] from the numbers (bit for bit)
+//! and hands it to a [`TraceWriter`], so the bytes are those of the single-threaded
+//! [`TraceFile`](crate::sim::TraceFile). Emptied batches come back over a second channel: a
+//! steady run allocates nothing per row or per batch.
+
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, mpsc};
+use std::thread::JoinHandle;
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector4};
+
+use crate::geometry::{Pose, to_trans};
+use crate::sim::sink::TraceSink;
+use crate::sim::{OutputError, ServoColumns, TraceSample, TraceWriter};
+
+/// Rows per batch sent to the worker: large enough that the channel's cost per batch is
+/// negligible per row, small enough (about 60 KiB for six joints) to stay in cache.
+pub const BATCH_ROWS: usize = 512;
+
+/// Full batches that may wait for the worker before `sample` blocks (back-pressure when the
+/// worker cannot keep up, which bounds the memory held).
+const QUEUED_BATCHES: usize = 4;
+
+/// A rotation coordinate at most this large in magnitude (and finite) gives a finite rotation
+/// matrix (products of two coordinates ≤ 10³⁰⁰, sums of four of them ≤ 4·10³⁰⁰ < f64::MAX), so
+/// finite yaw, pitch and roll: `atan2` of finite or infinite arguments is finite, and
+/// `clean_angle` of a finite angle is finite. Beyond it the angles are computed to check them.
+const SAFE_ROTATION_COORD: f64 = 1e150;
+
+/// The numbers of up to [`BATCH_ROWS`] rows, one after another, [`Layout::stride`] per row.
+#[derive(Debug, Default)]
+struct Batch {
+    values: Vec<f64>,
+    lines: Vec<u32>,
+}
+
+/// Where a row's numbers sit in a batch: `t`, the joints, the tool's translation (x, y, z) and
+/// rotation quaternion coordinates (i, j, k, w), the hand, then (servo columns only) the
+/// measured joints and the errors.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    joints: usize,
+    servo_columns: bool,
+}
+
+impl Layout {
+    fn stride(self) -> usize {
+        let servo = if self.servo_columns {
+            2 * self.joints
+        } else {
+            0
+        };
+        1 + self.joints + 3 + 4 + 1 + servo
+    }
+
+    fn new_batch(self) -> Batch {
+        Batch {
+            values: Vec::with_capacity(BATCH_ROWS * self.stride()),
+            lines: Vec::with_capacity(BATCH_ROWS),
+        }
+    }
+
+    /// Refuses `sample` as [`TraceWriter::write`] would, with the same error, in the same
+    /// order of columns.
+    fn check(self, sample: &TraceSample<'_>) -> Result<(), OutputError> {
+        if sample.joints.len() != self.joints {
+            return Err(OutputError::JointCount {
+                expected: self.joints,
+                found: sample.joints.len(),
+            });
+        }
+        finite(|| "t".into(), sample.t)?;
+        for (i, &j) in sample.joints.iter().enumerate() {
+            finite(|| format!("j{}", i + 1), j)?;
+        }
+        let position = sample.tool.translation.vector;
+        finite(|| "x".into(), position.x)?;
+        finite(|| "y".into(), position.y)?;
+        finite(|| "z".into(), position.z)?;
+        let coords = &sample.tool.rotation.coords;
+        // NaN fails the comparison too.
+        if !coords.iter().all(|c| c.abs() <= SAFE_ROTATION_COORD) {
+            let [_, _, _, yaw, pitch, roll] = to_trans(sample.tool);
+            finite(|| "yaw".into(), yaw)?;
+            finite(|| "pitch".into(), pitch)?;
+            finite(|| "roll".into(), roll)?;
+        }
+        finite(|| "hand".into(), sample.hand)?;
+        if self.servo_columns {
+            let servo = servo_of(sample, self.joints)?;
+            for (prefix, values) in [("m", servo.measured), ("e", servo.error)] {
+                for (i, &x) in values.iter().enumerate() {
+                    finite(|| format!("{prefix}{}", i + 1), x)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Appends a checked sample's numbers to `batch`.
+    fn push(self, batch: &mut Batch, sample: &TraceSample<'_>) {
+        let values = &mut batch.values;
+        values.push(sample.t);
+        values.extend_from_slice(sample.joints);
+        values.extend_from_slice(sample.tool.translation.vector.as_slice());
+        values.extend_from_slice(sample.tool.rotation.coords.as_slice());
+        values.push(sample.hand);
+        if self.servo_columns
+            && let Some(servo) = sample.servo
+        {
+            values.extend_from_slice(servo.measured);
+            values.extend_from_slice(servo.error);
+        }
+        batch.lines.push(sample.line);
+    }
+
+    /// Rebuilds the sample of one row (`row` is one stride of a batch) and gives it to `write`.
+    fn replay<T>(self, row: &[f64], line: u32, write: impl FnOnce(&TraceSample<'_>) -> T) -> T {
+        let n = self.joints;
+        let at = 1 + n;
+        let tool: Pose = Isometry3::from_parts(
+            Translation3::new(row[at], row[at + 1], row[at + 2]),
+            // The coordinates as stored: the same bits, so the same yaw, pitch and roll.
+            UnitQuaternion::new_unchecked(Quaternion::from_vector(Vector4::new(
+                row[at + 3],
+                row[at + 4],
+                row[at + 5],
+                row[at + 6],
+            ))),
+        );
+        let hand = row[at + 7];
+        let servo = self.servo_columns.then(|| ServoColumns {
+            measured: &row[at + 8..at + 8 + n],
+            error: &row[at + 8 + n..at + 8 + 2 * n],
+        });
+        write(&TraceSample {
+            t: row[0],
+            joints: &row[1..at],
+            tool: &tool,
+            hand,
+            line,
+            servo,
+        })
+    }
+}
+
+fn finite(field: impl FnOnce() -> String, value: f64) -> Result<(), OutputError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(OutputError::NotFinite {
+            what: "trace",
+            field: field(),
+            value,
+        })
+    }
+}
+
+/// The servo columns of `sample`, which must have `joints` measured joints and errors.
+fn servo_of<'a>(sample: &TraceSample<'a>, joints: usize) -> Result<ServoColumns<'a>, OutputError> {
+    let found = sample.servo.map_or(0, |s| {
+        if s.measured.len() != joints {
+            s.measured.len()
+        } else {
+            s.error.len()
+        }
+    });
+    match sample.servo {
+        Some(servo) if found == joints => Ok(servo),
+        _ => Err(OutputError::JointCount {
+            expected: joints,
+            found,
+        }),
+    }
+}
+
+/// What the worker tells the caller's thread: that it failed, and its first error.
+#[derive(Debug, Default)]
+struct WorkerState {
+    failed: AtomicBool,
+    error: Mutex<Option<OutputError>>,
+}
+
+impl WorkerState {
+    fn fail(&self, err: OutputError) {
+        let mut slot = self.error.lock().unwrap_or_else(|e| e.into_inner());
+        slot.get_or_insert(err);
+        self.failed.store(true, Ordering::Release);
+    }
+
+    fn take_error(&self) -> Option<OutputError> {
+        self.error.lock().unwrap_or_else(|e| e.into_inner()).take()
+    }
+
+    /// A copy of the worker's error, leaving the original for `finish`.
+    fn copy_error(&self) -> Option<OutputError> {
+        let slot = self.error.lock().unwrap_or_else(|e| e.into_inner());
+        slot.as_ref().map(copy_error)
+    }
+}
+
+/// `err` again (an `io::Error` is not `Clone`: its kind and message are kept).
+fn copy_error(err: &OutputError) -> OutputError {
+    match err {
+        OutputError::Io { what, source } => OutputError::Io {
+            what,
+            source: std::io::Error::new(source.kind(), source.to_string()),
+        },
+        OutputError::JointCount { expected, found } => OutputError::JointCount {
+            expected: *expected,
+            found: *found,
+        },
+        OutputError::NotFinite { what, field, value } => OutputError::NotFinite {
+            what,
+            field: field.clone(),
+            value: *value,
+        },
+        OutputError::WriterThread { what, message } => OutputError::WriterThread {
+            what,
+            message: message.clone(),
+        },
+    }
+}
+
+/// A trace written by a worker thread: same checks, same errors, same bytes as
+/// [`TraceFile`](crate::sim::TraceFile).
+///
+/// Errors of the worker (the writer's I/O errors) are reported by the next [`sample`] call (a
+/// copy, once) and by [`finish`] (the original); after one, later rows are dropped. A panic of
+/// the worker is [`OutputError::WriterThread`], never a panic of the caller. Dropped without
+/// `finish`, it still writes every row and joins the worker; errors are then lost.
+///
+/// [`sample`]: TraceSink::sample
+/// [`finish`]: TraceSink::finish
+pub struct TraceThread<W: Write + Send + 'static> {
+    layout: Layout,
+    /// The batch being filled.
+    batch: Batch,
+    /// `None` once finished or once the worker has gone.
+    to_worker: Option<mpsc::SyncSender<Batch>>,
+    /// Emptied batches, back from the worker.
+    spare: mpsc::Receiver<Batch>,
+    worker: Option<JoinHandle<Option<W>>>,
+    state: Arc<WorkerState>,
+    /// Whether the worker's failure has been reported by `sample`.
+    reported: bool,
+    /// A panic of the worker found by `sample`, for `finish` to report again.
+    panic: Option<String>,
+    /// The writer, back from the worker after `finish`.
+    finished: Option<W>,
+    /// Batches allocated so far (bounded: see `send_batch`).
+    allocated: usize,
+}
+
+impl<W: Write + Send + 'static> TraceThread<W> {
+    /// Starts the worker and the trace (header, and `m1..mn,e1..en` when `servo_columns`) on
+    /// `out`, for a robot with `joints` joints.
+    pub fn spawn(out: W, joints: usize, servo_columns: bool) -> Result<Self, OutputError> {
+        let writer = if servo_columns {
+            TraceWriter::with_servo_columns(out, joints)?
+        } else {
+            TraceWriter::new(out, joints)?
+        };
+        let layout = Layout {
+            joints,
+            servo_columns,
+        };
+        let (to_worker, from_caller) = mpsc::sync_channel(QUEUED_BATCHES);
+        let (to_caller, spare) = mpsc::channel();
+        let state = Arc::new(WorkerState::default());
+        let worker_state = Arc::clone(&state);
+        let worker = std::thread::Builder::new()
+            .name("rpl-trace".into())
+            .spawn(move || work(writer, layout, from_caller, to_caller, &worker_state))
+            .map_err(|source| OutputError::Io {
+                what: "trace",
+                source,
+            })?;
+        Ok(TraceThread {
+            layout,
+            batch: layout.new_batch(),
+            to_worker: Some(to_worker),
+            spare,
+            worker: Some(worker),
+            state,
+            reported: false,
+            panic: None,
+            finished: None,
+            allocated: 1,
+        })
+    }
+
+    /// Finishes the trace (if not yet) and returns the writer.
+    pub fn finish_into_inner(mut self) -> Result<W, OutputError> {
+        if let Some(out) = self.shutdown()? {
+            return Ok(out);
+        }
+        // Finished before: the writer came back then (or was lost with the worker's error,
+        // which that `finish` returned).
+        self.finished
+            .take()
+            .ok_or_else(|| OutputError::WriterThread {
+                what: "trace",
+                message: "the writer was lost with an earlier error".into(),
+            })
+    }
+
+    /// Sends the batch being filled to the worker and takes an emptied one. A new batch is
+    /// allocated only when none has come back, i.e. when every batch is in the channel (at most
+    /// `QUEUED_BATCHES`) or with the worker (one): so at most `QUEUED_BATCHES + 2` are ever
+    /// allocated, counting the caller's.
+    fn send_batch(&mut self) -> Result<(), OutputError> {
+        let Some(to_worker) = &self.to_worker else {
+            return Ok(());
+        };
+        // Sent first, then the next batch taken: a send that waits for room holds no batch
+        // besides the one it sends.
+        let full = std::mem::take(&mut self.batch);
+        if to_worker.send(full).is_ok() {
+            self.batch = match self.spare.try_recv() {
+                Ok(batch) => batch,
+                Err(_) => {
+                    self.allocated += 1;
+                    self.layout.new_batch()
+                }
+            };
+            return Ok(());
+        }
+        // The worker has gone: it failed (its error is in the state) or panicked.
+        self.to_worker = None;
+        if self.state.failed.load(Ordering::Acquire) {
+            return self.report_failure();
+        }
+        let message = match self.worker.take().map(JoinHandle::join) {
+            Some(Err(payload)) => panic_message(payload.as_ref()),
+            _ => "the writer thread stopped".into(),
+        };
+        self.panic = Some(message.clone());
+        Err(OutputError::WriterThread {
+            what: "trace",
+            message,
+        })
+    }
+
+    /// The worker's error, once, for `sample`; rows are dropped from now on.
+    fn report_failure(&mut self) -> Result<(), OutputError> {
+        self.to_worker = None;
+        if self.reported {
+            return Ok(());
+        }
+        self.reported = true;
+        match self.state.copy_error() {
+            Some(err) => Err(err),
+            None => Ok(()),
+        }
+    }
+
+    /// Sends the last rows, closes the channel and joins the worker; the writer, or the first
+    /// error of the worker. `Ok(None)` when finished before.
+    fn shutdown(&mut self) -> Result<Option<W>, OutputError> {
+        if let Some(to_worker) = self.to_worker.take()
+            && !self.batch.lines.is_empty()
+        {
+            // A worker that has gone reports why below.
+            let _ = to_worker.send(std::mem::take(&mut self.batch));
+        }
+        let joined = self.worker.take().map(JoinHandle::join);
+        if let Some(err) = self.state.take_error() {
+            return Err(err);
+        }
+        if let Some(message) = self.panic.take() {
+            return Err(OutputError::WriterThread {
+                what: "trace",
+                message,
+            });
+        }
+        match joined {
+            None => Ok(None),
+            Some(Ok(out)) => Ok(out),
+            Some(Err(payload)) => Err(OutputError::WriterThread {
+                what: "trace",
+                message: panic_message(payload.as_ref()),
+            }),
+        }
+    }
+}
+
+impl<W: Write + Send + 'static> TraceSink for TraceThread<W> {
+    fn sample(&mut self, sample: &TraceSample<'_>) -> Result<(), OutputError> {
+        if self.state.failed.load(Ordering::Relaxed) {
+            return self.report_failure();
+        }
+        self.layout.check(sample)?;
+        if self.to_worker.is_none() {
+            return Ok(());
+        }
+        self.layout.push(&mut self.batch, sample);
+        if self.batch.lines.len() >= BATCH_ROWS {
+            self.send_batch()?;
+        }
+        Ok(())
+    }
+
+    /// Writes the last rows and joins the worker; the writer is kept for
+    /// [`TraceThread::finish_into_inner`].
+    fn finish(&mut self) -> Result<(), OutputError> {
+        let out = self.shutdown()?;
+        if out.is_some() {
+            self.finished = out;
+        }
+        Ok(())
+    }
+}
+
+impl<W: Write + Send + 'static> Drop for TraceThread<W> {
+    fn drop(&mut self) {
+        let _ = self.shutdown();
+    }
+}
+
+/// The worker: writes every row of every batch, gives the batches back, and at the end
+/// finishes the writer. On the first error it records it and stops (dropping the channel, so
+/// the caller's next send fails).
+fn work<W: Write>(
+    mut writer: TraceWriter<W>,
+    layout: Layout,
+    batches: mpsc::Receiver<Batch>,
+    spare: mpsc::Sender<Batch>,
+    state: &WorkerState,
+) -> Option<W> {
+    let stride = layout.stride();
+    for mut batch in batches {
+        for (row, &line) in batch.values.chunks_exact(stride).zip(&batch.lines) {
+            if let Err(err) = layout.replay(row, line, |sample| writer.write(sample)) {
+                state.fail(err);
+                return None;
+            }
+        }
+        batch.values.clear();
+        batch.lines.clear();
+        // The caller may have finished and stopped taking batches back.
+        let _ = spare.send(batch);
+    }
+    match writer.finish() {
+        Ok(out) => Some(out),
+        Err(err) => {
+            state.fail(err);
+            None
+        }
+    }
+}
+
+/// The text of a panic's payload.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(text) = payload.downcast_ref::<&str>() {
+        format!("it panicked: {text}")
+    } else if let Some(text) = payload.downcast_ref::<String>() {
+        format!("it panicked: {text}")
+    } else {
+        "it panicked".into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::trans;
+
+    /// A long run allocates at most `QUEUED_BATCHES + 2` batches (the bound `send_batch`
+    /// argues), however many batches pass through.
+    #[test]
+    fn batches_are_reused() {
+        let mut sink = TraceThread::spawn(std::io::sink(), 6, false).unwrap();
+        let tool = trans(100.0, 200.0, 300.0, 10.0, 20.0, 30.0);
+        let joints = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        for k in 0..100 * BATCH_ROWS {
+            let sample = TraceSample {
+                t: k as f64 * 0.004,
+                joints: &joints,
+                tool: &tool,
+                hand: 0.0,
+                line: 1,
+                servo: None,
+            };
+            sink.sample(&sample).unwrap();
+        }
+        assert!(
+            sink.allocated <= QUEUED_BATCHES + 2,
+            "{} batches allocated",
+            sink.allocated
+        );
+        sink.finish().unwrap();
+    }
+
+    /// The stride covers exactly what `push` appends.
+    #[test]
+    fn push_fills_one_stride() {
+        for servo_columns in [false, true] {
+            let layout = Layout {
+                joints: 3,
+                servo_columns,
+            };
+            let tool = trans(1.0, 2.0, 3.0, 0.0, 90.0, 0.0);
+            let measured = [0.5; 3];
+            let error = [0.25; 3];
+            let sample = TraceSample {
+                t: 0.0,
+                joints: &[1.0, 2.0, 3.0],
+                tool: &tool,
+                hand: 7.0,
+                line: 3,
+                servo: Some(ServoColumns {
+                    measured: &measured,
+                    error: &error,
+                }),
+            };
+            let mut batch = Batch::default();
+            layout.push(&mut batch, &sample);
+            // 1 (t) + 3 joints + 3 translation + 4 quaternion + 1 hand (+ 6 servo).
+            let expected = if servo_columns { 18 } else { 12 };
+            assert_eq!(batch.values.len(), expected);
+            assert_eq!(layout.stride(), expected);
+        }
+    }
+}
