@@ -6,8 +6,11 @@
 //! machine the wall time includes waiting for a core).
 //!
 //! Besides criterion's wall time per run it prints the mean wall time of 200 runs with the
-//! real-time factor, and the process's CPU time per run over all threads (the trace worker's
-//! too; Linux only, skipped elsewhere): the work done, whichever core did it.
+//! real-time factor, the process's CPU time per run over all threads (the trace worker's too:
+//! the work done, whichever core did it) and the run loop's thread's own CPU time (the wall
+//! time with a free core for the worker); CPU times on Linux only, skipped elsewhere. A second
+//! criterion benchmark runs the same with the single-threaded `TraceFile`, for comparison under
+//! the same load.
 
 use std::time::Instant;
 
@@ -15,7 +18,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 use rpl::interp::{BufferHost, EngineOptions, RunOutcome, load};
 use rpl::robot::load_robot;
-use rpl::sim::TraceThread;
+use rpl::sim::{TraceFile, TraceSink, TraceThread};
 
 fn tower(c: &mut Criterion) {
     let source =
@@ -23,7 +26,7 @@ fn tower(c: &mut Criterion) {
             .expect("programs/tower.rpl");
     let robot = load_robot("puma560").unwrap();
     let path = std::env::temp_dir().join(format!("rpl-bench-tower-{}.csv", std::process::id()));
-    let run = || {
+    let run_with = |threaded: bool| {
         let (mut engine, _) = load(
             &source,
             "tower.rpl",
@@ -36,8 +39,12 @@ fn tower(c: &mut Criterion) {
             .controller_mut()
             .set_cell(rpl::cell::builtin_cell("tower").unwrap());
         let file = std::fs::File::create(&path).unwrap();
-        let sink = TraceThread::spawn(file, robot.dof(), false).unwrap();
-        engine.controller_mut().set_trace_sink(Box::new(sink));
+        let sink: Box<dyn TraceSink> = if threaded {
+            Box::new(TraceThread::spawn(file, robot.dof(), false).unwrap())
+        } else {
+            Box::new(TraceFile::new(file, robot.dof()).unwrap())
+        };
+        engine.controller_mut().set_trace_sink(sink);
         engine.start(None, Vec::new()).unwrap();
         let mut host = BufferHost::default();
         let outcome = engine.run_to_end(&mut host, 10_000_000);
@@ -46,28 +53,43 @@ fn tower(c: &mut Criterion) {
         engine.controller_mut().finish_output().unwrap();
         engine.controller().time()
     };
+    let run = || run_with(true);
     let simulated = run();
     eprintln!("tower: {simulated:.3} s simulated per run");
     const RUNS: u32 = 200;
-    let cpu_before = process_cpu_s();
-    let started = Instant::now();
-    for _ in 0..RUNS {
-        run();
-    }
-    let wall = started.elapsed().as_secs_f64() / f64::from(RUNS);
-    eprintln!(
-        "tower: {:.3} ms wall per run (mean of {RUNS}), {:.0}x real time",
-        wall * 1e3,
-        simulated / wall
-    );
-    if let (Some(before), Some(after)) = (cpu_before, process_cpu_s()) {
-        let per_run = (after - before) / f64::from(RUNS);
+    for (threaded, label) in [(true, "trace thread"), (false, "single-threaded")] {
+        let process_before = process_cpu_s();
+        let thread_before = thread_cpu_s();
+        let started = Instant::now();
+        for _ in 0..RUNS {
+            run_with(threaded);
+        }
+        let per_run = |seconds: f64| seconds / f64::from(RUNS);
+        let wall = per_run(started.elapsed().as_secs_f64());
         eprintln!(
-            "tower: {:.3} ms CPU per run over all threads ({RUNS} runs)",
-            per_run * 1e3
+            "tower ({label}): {:.3} ms wall per run (mean of {RUNS}), {:.0}x real time",
+            wall * 1e3,
+            simulated / wall
         );
+        if let (Some(before), Some(after)) = (process_before, process_cpu_s()) {
+            eprintln!(
+                "tower ({label}): {:.3} ms CPU per run over all threads",
+                per_run(after - before) * 1e3
+            );
+        }
+        // The run loop's own thread: with a free core for the trace's thread, the wall time
+        // such a machine would see.
+        if let (Some(before), Some(after)) = (thread_before, thread_cpu_s()) {
+            eprintln!(
+                "tower ({label}): {:.3} ms CPU per run on the run loop's thread",
+                per_run(after - before) * 1e3
+            );
+        }
     }
     c.bench_function("run tower.rpl with trace file", |b| b.iter(run));
+    c.bench_function("run tower.rpl with trace file, single-threaded", |b| {
+        b.iter(|| run_with(false))
+    });
     let _ = std::fs::remove_file(&path);
 }
 
@@ -83,6 +105,13 @@ fn process_cpu_s() -> Option<f64> {
     let user: u64 = fields.next()?.parse().ok()?;
     let system: u64 = fields.next()?.parse().ok()?;
     Some((user + system) as f64 / TICKS_PER_S)
+}
+
+/// CPU time of the calling thread so far, s (its schedstat, ns). Linux only; `None` elsewhere.
+fn thread_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 / 1e9)
 }
 
 criterion_group!(benches, tower);
