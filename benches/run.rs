@@ -38,6 +38,11 @@ fn tower(c: &mut Criterion) {
         engine
             .controller_mut()
             .set_cell(rpl::cell::builtin_cell("tower").unwrap());
+        // A new file each run, as one `rpl run --trace` writes it: the last run's is removed
+        // first (timed too). Truncating it in place instead makes ext4 start writing the old
+        // contents back before the truncation (its `auto_da_alloc` heuristic), a cost of
+        // re-running into one path rather than of a run.
+        let _ = std::fs::remove_file(&path);
         let file = std::fs::File::create(&path).unwrap();
         let sink: Box<dyn TraceSink> = if threaded {
             Box::new(TraceThread::spawn(file, robot.dof(), false).unwrap())

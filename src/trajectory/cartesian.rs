@@ -147,6 +147,11 @@ impl Slerp {
         if u >= 1.0 {
             return self.to;
         }
+        if self.angle == 0.0 {
+            // A translation only (APPRO, DEPART, DRAW): the orientation stays, without the
+            // sine and cosine of a zero angle per sample.
+            return self.from;
+        }
         self.from * UnitQuaternion::from_axis_angle(&self.axis, u * self.angle)
     }
 }
