@@ -5,8 +5,9 @@
 //! 4.1 ms wall, on a machine with a free second core for the trace's thread (on a loaded
 //! machine the wall time includes waiting for a core).
 //!
-//! Besides criterion's wall time per run it prints the mean wall time of 200 runs with the
-//! real-time factor, the process's CPU time per run over all threads (the trace worker's too:
+//! Besides criterion's wall time per run it prints, from 21 rounds of 10 runs with the two
+//! sinks alternating, the median and the best round's wall time per run with the real-time
+//! factor, the process's CPU time per run over all threads (the trace worker's too:
 //! the work done, whichever core did it) and the run loop's thread's own CPU time (the wall
 //! time with a free core for the worker); CPU times on Linux only, skipped elsewhere. A second
 //! criterion benchmark runs the same with the single-threaded `TraceFile`, for comparison under
@@ -61,33 +62,57 @@ fn tower(c: &mut Criterion) {
     let run = || run_with(true);
     let simulated = run();
     eprintln!("tower: {simulated:.3} s simulated per run");
-    const RUNS: u32 = 200;
-    for (threaded, label) in [(true, "trace thread"), (false, "single-threaded")] {
-        let process_before = process_cpu_s();
-        let thread_before = thread_cpu_s();
-        let started = Instant::now();
-        for _ in 0..RUNS {
-            run_with(threaded);
+    // Rounds of RUNS_PER_ROUND runs, the two sinks alternating, so that both see the same
+    // drift of a shared machine's speed; the median round is the figure to quote, the best
+    // round what the machine gives when it is quiet.
+    const ROUNDS: usize = 21;
+    const RUNS_PER_ROUND: u32 = 10;
+    let variants = [(true, "trace thread"), (false, "single-threaded")];
+    let mut walls = [Vec::new(), Vec::new()];
+    let mut process_cpu = [0.0, 0.0];
+    let mut thread_cpu = [0.0, 0.0];
+    for _ in 0..ROUNDS {
+        for (k, &(threaded, _)) in variants.iter().enumerate() {
+            let process_before = process_cpu_s();
+            let thread_before = thread_cpu_s();
+            let started = Instant::now();
+            for _ in 0..RUNS_PER_ROUND {
+                run_with(threaded);
+            }
+            walls[k].push(started.elapsed().as_secs_f64() / f64::from(RUNS_PER_ROUND));
+            if let (Some(before), Some(after)) = (process_before, process_cpu_s()) {
+                process_cpu[k] += after - before;
+            }
+            if let (Some(before), Some(after)) = (thread_before, thread_cpu_s()) {
+                thread_cpu[k] += after - before;
+            }
         }
-        let per_run = |seconds: f64| seconds / f64::from(RUNS);
-        let wall = per_run(started.elapsed().as_secs_f64());
+    }
+    let runs = (ROUNDS as f64) * f64::from(RUNS_PER_ROUND);
+    for (k, &(_, label)) in variants.iter().enumerate() {
+        let mut wall = walls[k].clone();
+        wall.sort_by(f64::total_cmp);
+        let (median, best) = (wall[ROUNDS / 2], wall[0]);
         eprintln!(
-            "tower ({label}): {:.3} ms wall per run (mean of {RUNS}), {:.0}x real time",
-            wall * 1e3,
-            simulated / wall
+            "tower ({label}): {:.3} ms wall per run, median of {ROUNDS} rounds of \
+             {RUNS_PER_ROUND} ({:.0}x real time); best round {:.3} ms ({:.0}x)",
+            median * 1e3,
+            simulated / median,
+            best * 1e3,
+            simulated / best
         );
-        if let (Some(before), Some(after)) = (process_before, process_cpu_s()) {
+        if process_cpu[k] > 0.0 {
             eprintln!(
-                "tower ({label}): {:.3} ms CPU per run over all threads",
-                per_run(after - before) * 1e3
+                "tower ({label}): {:.3} ms CPU per run over all threads (mean)",
+                process_cpu[k] / runs * 1e3
             );
         }
-        // The run loop's own thread: with a free core for the trace's thread, the wall time
-        // such a machine would see.
-        if let (Some(before), Some(after)) = (thread_before, thread_cpu_s()) {
+        // The run loop's own thread: with a free core for the trace's thread, about the wall
+        // time such a machine would see.
+        if thread_cpu[k] > 0.0 {
             eprintln!(
-                "tower ({label}): {:.3} ms CPU per run on the run loop's thread",
-                per_run(after - before) * 1e3
+                "tower ({label}): {:.3} ms CPU per run on the run loop's thread (mean)",
+                thread_cpu[k] / runs * 1e3
             );
         }
     }

@@ -6,6 +6,7 @@ use crate::geometry::Pose;
 use crate::robot::{DhConvention, Joint, JointKind, Robot};
 
 /// The transform of one DH row at joint value `q` (deg or mm).
+#[inline]
 pub fn link_transform(convention: DhConvention, joint: &Joint, q: f64) -> Pose {
     let (theta_deg, d) = match joint.kind {
         JointKind::Revolute => (joint.theta + q, joint.d),
@@ -36,8 +37,17 @@ pub fn link_transform(convention: DhConvention, joint: &Joint, q: f64) -> Pose {
 }
 
 /// `(sin, cos)` of half of `deg` degrees; exact table values when `deg` is a multiple of 90.
+#[inline]
 fn half_sin_cos_deg(deg: f64) -> (f64, f64) {
     use std::f64::consts::FRAC_1_SQRT_2 as H;
+    // The twists of most arms, without the division below (the same table values).
+    if deg == 0.0 {
+        return (0.0, 1.0);
+    } else if deg == 90.0 {
+        return (H, H);
+    } else if deg == -90.0 {
+        return (-H, H);
+    }
     let quarter_turns = deg / 90.0;
     if quarter_turns.abs() < 1e6 && quarter_turns == round_nearest(quarter_turns) {
         // Half angles are multiples of 45°: eight cases over a full (half-angle) turn.

@@ -343,6 +343,7 @@ impl CartesianMotion {
             let (mut qd, mut qdd) = (vec![0.0; dof], vec![0.0; dof]);
             let (mut before_q, mut before_qd) = (vec![0.0; dof], vec![0.0; dof]);
             let mut first = true;
+            let mut worst_squared = 0.0;
             // Reciprocals of the period and the limits: the loop multiplies (divisions are slow).
             let (per_dt, per_dt2) = (1.0 / dt, 1.0 / (dt * dt));
             let per_limit: Vec<(f64, f64)> = robot
@@ -383,9 +384,14 @@ impl CartesianMotion {
                         // acceleration too.
                         accel = accel.max((qd[j] - earlier_qd[j]).abs() * per_dt);
                     }
-                    let factor = (speed * per_v_limit).max((accel * per_a_limit).sqrt());
-                    if factor > demand.factor {
-                        demand.factor = factor;
+                    // Squared, so that no square root is taken per joint and sample: the
+                    // root of the largest square is the largest factor, to the bit (a
+                    // correctly rounded √(x²) is x).
+                    let velocity_factor = speed * per_v_limit;
+                    let factor_squared =
+                        (velocity_factor * velocity_factor).max(accel * per_a_limit);
+                    if factor_squared > worst_squared {
+                        worst_squared = factor_squared;
                         demand.worst_fraction = step.fraction;
                         demand.worst_joint = j;
                     }
@@ -394,6 +400,7 @@ impl CartesianMotion {
                 before_qd.copy_from_slice(qd);
                 first = false;
             }
+            demand.factor = f64::sqrt(worst_squared);
             cursor.into_recording()
         };
         self.checkpoints = checkpoints;

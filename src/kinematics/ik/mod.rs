@@ -579,7 +579,13 @@ fn within_limits(
 /// The value `v + 360k` within `limits` closest to `reference`; if none is within the limits,
 /// the one closest to the range.
 fn nearest_turn(v: f64, reference: f64, limits: [f64; 2]) -> f64 {
-    let nearest = v + 360.0 * crate::kinematics::fk::round_nearest((reference - v) / 360.0);
+    // Within half a turn of the reference (sample after sample, the usual case) the turn is
+    // v's own: the quotient below rounds to 0. (`+ 0.0` as there: −0 becomes +0.)
+    let nearest = if (reference - v).abs() < 180.0 {
+        v + 0.0
+    } else {
+        v + 360.0 * crate::kinematics::fk::round_nearest((reference - v) / 360.0)
+    };
     let inside = |x: f64| x >= limits[0] && x <= limits[1];
     if inside(nearest) {
         return nearest;
