@@ -148,6 +148,14 @@ const ATAN_LO: [f64; 65] = [
     3.061616997868383e-17,
 ];
 
+/// Per octant (steep, x < 0): the base angle as two doubles and the sign of atan(a).
+const OCTANTS: [(f64, f64, f64); 4] = [
+    (0.0, 0.0, 1.0),
+    (PI.0, PI.1, -1.0),
+    (HALF_PI.0, HALF_PI.1, -1.0),
+    (HALF_PI.0, HALF_PI.1, 1.0),
+];
+
 /// π/2 and π as sums of two doubles.
 const HALF_PI: (f64, f64) = (std::f64::consts::FRAC_PI_2, 6.123233995736766e-17);
 const PI: (f64, f64) = (std::f64::consts::PI, 1.2246467991473532e-16);
@@ -160,7 +168,8 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
         return y.atan2(x);
     }
     let steep = ay > ax;
-    let a = if steep { ax / ay } else { ay / ax };
+    // min/max rather than a branch on `steep` (the octant changes from call to call).
+    let a = ax.min(ay) / ax.max(ay);
     let (hi, lo) = if a < 3.0 / 128.0 {
         // Near 0 the table's first step would cancel (atan a < c₁): the series in a itself,
         // whose first omitted term a¹³/13 is below 10⁻²⁰·a.
@@ -180,13 +189,12 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
         let tail = t * t2 * (-1.0 / 3.0 + t2 * (1.0 / 5.0 - t2 / 7.0));
         (ATAN_HI[i], ATAN_LO[i] + (t + tail))
     };
-    // The octant: atan(a), π/2 − atan(a), π/2 + atan(a) or π − atan(a), big parts first.
-    let magnitude = match (steep, x < 0.0) {
-        (false, false) => hi + lo,
-        (true, false) => (HALF_PI.0 - hi) + (HALF_PI.1 - lo),
-        (true, true) => (HALF_PI.0 + hi) + (HALF_PI.1 + lo),
-        (false, true) => (PI.0 - hi) + (PI.1 - lo),
-    };
+    // The octant: atan(a), π/2 − atan(a), π/2 + atan(a) or π − atan(a), big parts first,
+    // as base + sign·atan(a) from a table rather than a four-way branch (adding 0 and
+    // multiplying by ±1 are exact, so each case is the same sum as written out).
+    let octant = usize::from(steep) * 2 + usize::from(x < 0.0);
+    let (base_hi, base_lo, sign) = OCTANTS[octant];
+    let magnitude = (base_hi + sign * hi) + (base_lo + sign * lo);
     magnitude.copysign(y)
 }
 
