@@ -186,8 +186,12 @@ impl<M: Deref<Target = CartesianMotion>, R: Deref<Target = Robot>> CartesianCurs
     pub fn recording(motion: M, robot: R, dt: f64) -> Self {
         let start = motion.start_q.clone();
         let mut cursor = Self::starting_at(motion, robot, dt, 0, start);
+        // The samples it will keep are known: room for them at once (no regrowth copies).
+        let kept = cursor.last_index.min(REPLAY_SAMPLES);
         cursor.recording = Some(Replay {
             law: Some(cursor.motion.law),
+            joints: Vec::with_capacity(kept * cursor.robot.dof()),
+            signs: Vec::with_capacity(kept),
             ..Replay::default()
         });
         cursor
