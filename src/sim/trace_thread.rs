@@ -122,6 +122,30 @@ impl Layout {
         batch.lines.push(sample.line);
     }
 
+    /// Appends `sample`'s numbers to `batch` if it is valid (the right joint count, every
+    /// number finite, a rotation whose angles are finite), in one pass without per-column
+    /// branches; false, with `batch` unchanged, when [`Layout::check`] must look closer.
+    fn push_if_valid(self, batch: &mut Batch, sample: &TraceSample<'_>) -> bool {
+        if sample.joints.len() != self.joints || self.servo_columns {
+            return false;
+        }
+        let start = batch.values.len();
+        self.push(batch, sample);
+        let row = &batch.values[start..];
+        let finite = row.iter().fold(true, |ok, v| ok & v.is_finite());
+        let coords = &sample.tool.rotation.coords;
+        let bounded = coords
+            .iter()
+            .fold(true, |ok, c| ok & (c.abs() <= SAFE_ROTATION_COORD));
+        if finite && bounded {
+            true
+        } else {
+            batch.values.truncate(start);
+            batch.lines.pop();
+            false
+        }
+    }
+
     /// Rebuilds the sample of one row (`row` is one stride of a batch) and gives it to `write`.
     fn replay<T>(self, row: &[f64], line: u32, write: impl FnOnce(&TraceSample<'_>) -> T) -> T {
         let n = self.joints;
@@ -398,11 +422,14 @@ impl<W: Write + Send + 'static> TraceSink for TraceThread<W> {
         if self.state.failed.load(Ordering::Relaxed) {
             return self.report_failure();
         }
-        self.layout.check(sample)?;
         if self.to_worker.is_none() {
-            return Ok(());
+            return self.layout.check(sample);
         }
-        self.layout.push(&mut self.batch, sample);
+        if !self.layout.push_if_valid(&mut self.batch, sample) {
+            // Something to refuse: the column-by-column check says what, as `TraceWriter`.
+            self.layout.check(sample)?;
+            self.layout.push(&mut self.batch, sample);
+        }
         if self.batch.lines.len() >= BATCH_ROWS {
             self.send_batch()?;
         }
