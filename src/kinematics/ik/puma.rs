@@ -328,7 +328,7 @@ pub(crate) fn configuration(shape: &PumaShape, chain: &StdChain, q: &[f64]) -> A
 }
 
 /// V+ FLIP: joint 5 negative, taken in (−180°, 180°].
-fn wrist_label(q5: f64) -> Wrist {
+pub(super) fn wrist_label(q5: f64) -> Wrist {
     if wrap_deg(q5) < 0.0 {
         Wrist::Flip
     } else {

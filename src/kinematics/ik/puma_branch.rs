@@ -10,7 +10,7 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Vector3};
 
 use super::chain::{times_rx_right_angle, times_rz, wrap_deg};
-use super::puma::{COS_SLACK, PumaShape};
+use super::puma::{COS_SLACK, PumaShape, wrist_label};
 use super::{Elbow, Shoulder, Wrist};
 use crate::kinematics::IkError;
 use crate::kinematics::atan2;
@@ -250,14 +250,7 @@ fn wrist(
         theta5_deg - shape.theta0[4],
         theta6_deg - shape.theta0[5],
     ];
-    let label = |q5: f64| {
-        if wrap_deg(q5) < 0.0 {
-            Wrist::Flip
-        } else {
-            Wrist::NoFlip
-        }
-    };
-    if label(first[1]) == want {
+    if wrist_label(first[1]) == want {
         return Some(first);
     }
     let second = [
@@ -265,7 +258,7 @@ fn wrist(
         -theta5_deg - shape.theta0[4],
         first[2] + 180.0,
     ];
-    (both && label(second[1]) == want).then_some(second)
+    (both && wrist_label(second[1]) == want).then_some(second)
 }
 
 #[cfg(test)]
