@@ -354,7 +354,9 @@ impl CartesianMotion {
             while let Some(step) = cursor.advance(&mut qd, &mut qdd) {
                 let step = step?;
                 let q = cursor.last_q();
-                let index = (step.t / dt).round() as usize;
+                // t is a whole number of periods (or the end): no ties, so rounding to even
+                // is `round`, without its libm call per sample.
+                let index = crate::kinematics::fk::round_nearest(step.t / dt) as usize;
                 if index.is_multiple_of(CHECKPOINT_EVERY) {
                     checkpoints.push((index, q.to_vec()));
                 }
