@@ -162,6 +162,7 @@ const PI: (f64, f64) = (std::f64::consts::PI, 1.2246467991473532e-16);
 
 /// The angle of the vector (x, y), radians in [−π, π], as `f64::atan2` (same signs of zero,
 /// same ±π for y = ±0 and x < 0). Infinite, NaN and (0, 0) arguments go to libm.
+#[inline(always)]
 pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     if !(ax.is_finite() && ay.is_finite()) || (ax == 0.0 && ay == 0.0) {
