@@ -6,7 +6,7 @@ use crate::geometry::Pose;
 use crate::robot::{DhConvention, Joint, JointKind, Robot};
 
 /// The transform of one DH row at joint value `q` (deg or mm).
-#[inline]
+#[inline(always)]
 pub fn link_transform(convention: DhConvention, joint: &Joint, q: f64) -> Pose {
     let (theta_deg, d) = match joint.kind {
         JointKind::Revolute => (joint.theta + q, joint.d),
@@ -37,7 +37,7 @@ pub fn link_transform(convention: DhConvention, joint: &Joint, q: f64) -> Pose {
 }
 
 /// `(sin, cos)` of half of `deg` degrees; exact table values when `deg` is a multiple of 90.
-#[inline]
+#[inline(always)]
 fn half_sin_cos_deg(deg: f64) -> (f64, f64) {
     use std::f64::consts::FRAC_1_SQRT_2 as H;
     // The twists of most arms, without the division below (the same table values).
@@ -86,6 +86,7 @@ pub(crate) fn round_nearest(x: f64) -> f64 {
 /// [−π/4, π/4] (the coefficients of FreeBSD msun's `__kernel_sin` / `__kernel_cos`). One call
 /// costs about as much as one libm `sin`, where `f64::sin_cos` calls both `sin` and `cos`: FK
 /// and the Jacobian spend most of their time here.
+#[inline(always)]
 pub(crate) fn sin_cos_deg(deg: f64) -> (f64, f64) {
     if !deg.is_finite() || deg.abs() > 1e9 {
         return deg.to_radians().sin_cos();
