@@ -79,6 +79,12 @@ pub(crate) fn wrap_deg(deg: f64) -> f64 {
 /// Rotation about z by `deg` degrees (exact at multiples of 90°).
 pub(crate) fn rz(deg: f64) -> Rotation3<f64> {
     let (s, c) = sin_cos_deg(deg);
+    rz_sin_cos(s, c)
+}
+
+/// Rotation about z by the angle whose sine is `s` and cosine `c`.
+#[inline]
+pub(crate) fn rz_sin_cos(s: f64, c: f64) -> Rotation3<f64> {
     Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0))
 }
 

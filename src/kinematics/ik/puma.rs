@@ -67,7 +67,8 @@ pub(crate) fn detect(chain: &StdChain) -> Option<PumaShape> {
         return None;
     }
     let forearm = (r[2].a, -s3 * r[3].d);
-    if is_zero(r[1].a) || is_zero(forearm.0.hypot(forearm.1)) {
+    let forearm_length = forearm.0.hypot(forearm.1);
+    if is_zero(r[1].a) || is_zero(forearm_length) {
         return None;
     }
     Some(PumaShape {
@@ -84,9 +85,9 @@ pub(crate) fn detect(chain: &StdChain) -> Option<PumaShape> {
         forearm_angle: forearm.1.atan2(forearm.0),
         s3,
         s4,
-        forearm_length: forearm.0.hypot(forearm.1),
-        forearm_sin: forearm.1 / forearm.0.hypot(forearm.1),
-        forearm_cos: forearm.0 / forearm.0.hypot(forearm.1),
+        forearm_length,
+        forearm_sin: forearm.1 / forearm_length,
+        forearm_cos: forearm.0 / forearm_length,
         rx_minus_alpha6: (!super::chain::angle_is(r[5].alpha, 0.0)).then(|| rx(-r[5].alpha)),
     })
 }

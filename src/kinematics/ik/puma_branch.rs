@@ -7,9 +7,9 @@
 //! `atan2` and one `acos` per pose, no other trigonometry (about twice as fast as solving the
 //! branch the general way; the planner's check pass spends most of its time here).
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Vector3};
+use nalgebra::{Isometry3, Rotation3, Vector3};
 
-use super::chain::{times_rx_right_angle, times_rz, wrap_deg};
+use super::chain::{rz_sin_cos, times_rx_right_angle, times_rz, wrap_deg};
 use super::puma::{COS_SLACK, PumaShape, wrist_label};
 use super::{Elbow, Shoulder, Wrist};
 use crate::kinematics::IkError;
@@ -43,11 +43,6 @@ impl Angle {
             cos,
         }
     }
-}
-
-/// Rz(θ) for θ given by its sine and cosine.
-fn rz(sin: f64, cos: f64) -> Rotation3<f64> {
-    Rotation3::from_matrix_unchecked(Matrix3::new(cos, -sin, 0.0, sin, cos, 0.0, 0.0, 0.0, 1.0))
 }
 
 /// The one solution (joint values in degrees, wrapped to (−180°, 180°]) with the configuration
@@ -95,7 +90,7 @@ pub(crate) fn solve_one(
     let (sf, cf) = (shape.forearm_sin, shape.forearm_cos);
     let (s23, c23) = (s2p * cf - c2p * sf, c2p * cf + s2p * sf);
     // α₂ = 0: R₀₃ = Rz(θ₁)·Rx(α₁)·Rz(θ₂ + θ₃)·Rx(α₃).
-    let r01 = times_rx_right_angle(&rz(theta1.sin, theta1.cos), shape.s1);
+    let r01 = times_rx_right_angle(&rz_sin_cos(theta1.sin, theta1.cos), shape.s1);
     let r03 = times_rx_right_angle(&times_rz(&r01, s23, c23), shape.s3);
     let m = r03.transpose() * m6;
     let Some(wrist) = wrist(shape, &m, hint_theta(3), want_wrist) else {
@@ -236,11 +231,11 @@ fn wrist(
             true,
         )
     };
-    let a = times_rx_right_angle(&rz(theta4.sin, theta4.cos), shape.s4);
+    let a = times_rx_right_angle(&rz_sin_cos(theta4.sin, theta4.cos), shape.s4);
     let k_z = a.transpose() * mm.column(2);
     let k_x = a.transpose() * mm.column(0);
     let theta5 = Angle::of(-shape.s5 * k_z.y, shape.s5 * k_z.x);
-    let b = times_rx_right_angle(&rz(theta5.sin, theta5.cos), shape.s5);
+    let b = times_rx_right_angle(&rz_sin_cos(theta5.sin, theta5.cos), shape.s5);
     let n_x = b.transpose() * k_x;
     let theta6_deg = atan2(n_x.y, n_x.x).to_degrees();
     let theta4_deg = theta4.rad.to_degrees();
