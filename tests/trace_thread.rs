@@ -209,6 +209,36 @@ fn batch_boundaries_give_the_same_bytes() {
     }
 }
 
+/// Pauses longer than the worker polls (so that it goes to sleep on the channel and is woken
+/// by the next batch), between rows and between batches, lose and reorder nothing.
+#[test]
+fn pauses_that_put_the_worker_to_sleep_lose_nothing() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x736c_6570);
+    let rows: Vec<Row> = (0..3 * BATCH_ROWS + 5)
+        .map(|k| Row::random(&mut rng, k, 6))
+        .collect();
+    let reference = SharedBuffer::default();
+    let mut file = TraceFile::new(reference.clone(), 6).unwrap();
+    let buffer = SyncBuffer::default();
+    let mut thread = TraceThread::spawn(buffer.clone(), 6, false).unwrap();
+    for (k, row) in rows.iter().enumerate() {
+        let sample = TraceSample {
+            servo: None,
+            ..row.sample()
+        };
+        file.sample(&sample).unwrap();
+        thread.sample(&sample).unwrap();
+        // After the first batch is sent, in the middle of the second, and after the third.
+        if [BATCH_ROWS, BATCH_ROWS + BATCH_ROWS / 2, 3 * BATCH_ROWS].contains(&(k + 1)) {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+    }
+    file.finish().unwrap();
+    thread.finish().unwrap();
+    assert_eq!(row_count(&reference.bytes()), rows.len());
+    assert!(buffer.bytes() == reference.bytes());
+}
+
 /// A NaN second joint is refused at that sample with field `j2`; every other row, before it
 /// (in earlier batches) and after it, is written.
 #[test]

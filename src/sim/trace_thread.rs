@@ -14,6 +14,7 @@ use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector4};
 
@@ -22,8 +23,11 @@ use crate::sim::sink::TraceSink;
 use crate::sim::{OutputError, ServoColumns, TraceSample, TraceWriter};
 
 /// Rows per batch sent to the worker: large enough that the channel's cost per batch is
-/// negligible per row, small enough (about 60 KiB for six joints) to stay in cache.
-pub const BATCH_ROWS: usize = 512;
+/// negligible per row (the polling worker takes it without a wake-up), small enough (about
+/// 30 KiB for six joints) to stay in cache and to leave the worker little to do after the
+/// run's last row (tower.rpl's run with a trace file: 256 rows about 0.1–0.25 ms faster than
+/// 512 or 1024 in paired rounds on the 2-core VM; 64 and 128 no better).
+pub const BATCH_ROWS: usize = 256;
 
 /// Full batches that may wait for the worker before `sample` blocks (back-pressure when the
 /// worker cannot keep up, which bounds the memory held).
@@ -464,7 +468,8 @@ fn work<W: Write>(
     state: &WorkerState,
 ) -> Option<W> {
     let stride = layout.stride();
-    for mut batch in batches {
+    let mut next = next_batch(&batches);
+    while let Some(mut batch) = next {
         for (row, &line) in batch.values.chunks_exact(stride).zip(&batch.lines) {
             if let Err(err) = layout.replay(row, line, |sample| writer.write(sample)) {
                 state.fail(err);
@@ -475,12 +480,53 @@ fn work<W: Write>(
         batch.lines.clear();
         // The caller may have finished and stopped taking batches back.
         let _ = spare.send(batch);
+        next = match batches.try_recv() {
+            Ok(batch) => Some(batch),
+            Err(mpsc::TryRecvError::Disconnected) => None,
+            Err(mpsc::TryRecvError::Empty) => {
+                // Nothing waiting: the rows so far go to the file now, while the caller is
+                // busy, so that the run's end leaves only its last batch to write.
+                if let Err(err) = writer.write_buffered() {
+                    state.fail(err);
+                    return None;
+                }
+                next_batch(&batches)
+            }
+        };
     }
     match writer.finish() {
         Ok(out) => Some(out),
         Err(err) => {
             state.fail(err);
             None
+        }
+    }
+}
+
+/// How long the worker polls for the next batch before it sleeps on the channel.
+///
+/// A sleeping worker costs the caller a wake-up (a futex call, and on a virtual machine the
+/// host waking a halted vCPU: tens of µs) on its next send; a polling one costs nothing but a
+/// core it was given for the trace anyway. A run's gaps between batches (a motion's plan, an
+/// interpreter stretch) are well under this, so a run to the end never wakes the worker; a
+/// program waiting on PROMPT sleeps it after this long.
+const POLL_BEFORE_SLEEP: Duration = Duration::from_millis(2);
+
+/// The next batch, or `None` once the caller has finished (every sender gone and the
+/// channel empty): polled for [`POLL_BEFORE_SLEEP`], then waited for.
+fn next_batch(batches: &mpsc::Receiver<Batch>) -> Option<Batch> {
+    let started = Instant::now();
+    loop {
+        // The clock is read every so many polls: it costs more than a poll.
+        for _ in 0..64 {
+            match batches.try_recv() {
+                Ok(batch) => return Some(batch),
+                Err(mpsc::TryRecvError::Disconnected) => return None,
+                Err(mpsc::TryRecvError::Empty) => std::hint::spin_loop(),
+            }
+        }
+        if started.elapsed() >= POLL_BEFORE_SLEEP {
+            return batches.recv().ok();
         }
     }
 }
