@@ -30,8 +30,10 @@ use crate::sim::{OutputError, ServoColumns, TraceSample, TraceWriter};
 pub const BATCH_ROWS: usize = 256;
 
 /// Full batches that may wait for the worker before `sample` blocks (back-pressure when the
-/// worker cannot keep up, which bounds the memory held).
-const QUEUED_BATCHES: usize = 4;
+/// worker cannot keep up, which bounds the memory held: about 0.5 MiB for six joints). 4096
+/// rows, 16 s of simulated time at the default period: enough that the run loop does not stop
+/// when the worker's core is taken from it for a while (on a shared machine, for a few ms).
+const QUEUED_BATCHES: usize = 16;
 
 /// A rotation coordinate at most this large in magnitude (and finite) gives a finite rotation
 /// matrix (products of two coordinates ≤ 10³⁰⁰, sums of four of them ≤ 4·10³⁰⁰ < f64::MAX), so

@@ -14,7 +14,9 @@
 //! 5. Where a joint would exceed a limit the whole segment is slowed by time scaling: u(t) is
 //!    replaced by u(t/k), which divides joint speeds by k and accelerations by k² on the same path.
 //!    A segment that would need more than [`super::PlanOptions::max_slowdown`] crosses (or grazes)
-//!    a singularity and is refused, with the fraction of the path where it happens.
+//!    a singularity and is refused, with the fraction of the path where it happens. The few
+//!    samples at the two ends of the path are checked first (`check_pass.rs`): when they alone
+//!    need a slowdown, the segment is slowed by that much before every sample is checked.
 //! 6. Samples are produced lazily by the cursor in `sample.rs`, the same code the check ran.
 
 use std::sync::Arc;
@@ -24,7 +26,8 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::geometry::Pose;
 use crate::robot::Robot;
 
-use super::cursor::{CartesianCursor, CursorFailure, Replay};
+use super::check_pass::Demand;
+use super::cursor::Replay;
 use super::error::PlanError;
 use super::profile::TimeLaw;
 use super::{MotionRequest, PlanOptions};
@@ -84,6 +87,20 @@ pub trait CartesianSolver: Send + Sync {
         _reuse: Vec<f64>,
     ) -> Result<Tracked, String> {
         self.track_near(target, seed)
+    }
+
+    /// The solution for `target` in the configuration branch `branch` alone, each joint at the
+    /// turn closest to `seed` but with no bound on its distance from `seed`, as
+    /// [`CartesianSolver::track_in_branch`] solves it where it takes the branch's answer: for
+    /// starting a cursor part-way along a path. `None` for a solver without closed-form
+    /// branches (the default), or without a solution there inside the limits.
+    fn solve_in_branch(
+        &self,
+        _target: &Pose,
+        _seed: &[f64],
+        _branch: Configuration,
+    ) -> Option<Vec<f64>> {
+        None
     }
 
     /// The arm configuration of `q`, `None` for arms without configurations.
@@ -316,100 +333,7 @@ pub(crate) struct CartesianMotion {
 /// this many inverse kinematics.
 pub(crate) const CHECKPOINT_EVERY: usize = 64;
 
-/// Worst joint demands found over a pass of the samples.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Demand {
-    /// The time scale that would bring every joint within its limits: max over samples and
-    /// joints of |q̇|/V and sqrt(|q̈|/A) (chain rule or finite differences).
-    pub factor: f64,
-    /// Where the worst sample is: path fraction and joint index.
-    pub worst_fraction: f64,
-    pub worst_joint: usize,
-}
-
 impl CartesianMotion {
-    /// One pass over every sample: the worst demands, the checkpoints, or the first failure.
-    fn check(&mut self, robot: &Robot, dt: f64) -> Result<Demand, CursorFailure> {
-        let mut demand = Demand::default();
-        self.checkpoints.clear();
-        self.replay = Replay::default();
-        let mut checkpoints = Vec::new();
-        let replay = {
-            // A motion from rest is at rest before its first sample; a stop starts moving.
-            let starts_at_rest = self.law.state(0.0).velocity == 0.0;
-            let mut cursor = CartesianCursor::recording(&*self, robot, dt);
-            // Buffers for the whole pass: nothing is allocated per sample.
-            let dof = robot.dof();
-            let (mut qd, mut qdd) = (vec![0.0; dof], vec![0.0; dof]);
-            let (mut before_q, mut before_qd) = (vec![0.0; dof], vec![0.0; dof]);
-            let mut first = true;
-            let mut worst_squared = 0.0;
-            // Reciprocals of the period and the limits: the loop multiplies (divisions are slow).
-            let (per_dt, per_dt2) = (1.0 / dt, 1.0 / (dt * dt));
-            let per_limit: Vec<(f64, f64)> = robot
-                .joints
-                .iter()
-                .map(|joint| (1.0 / joint.max_velocity, 1.0 / joint.max_acceleration))
-                .collect();
-            while let Some(step) = cursor.advance(&mut qd, &mut qdd) {
-                let step = step?;
-                let q = cursor.last_q();
-                // t is a whole number of periods (or the end): no ties, so rounding to even
-                // is `round`, without its libm call per sample.
-                let index = crate::kinematics::fk::round_nearest(step.t / dt) as usize;
-                if index.is_multiple_of(CHECKPOINT_EVERY) {
-                    checkpoints.push((index, q.to_vec()));
-                }
-                // Rest after the last sample: the next is the sample itself.
-                let next = cursor.upcoming_q().unwrap_or(q);
-                // Equal lengths (one per joint) up front, so the loop indexes without checks.
-                let n = per_limit.len();
-                let (q, next, qd, qdd) = (&q[..n], &next[..n], &qd[..n], &qdd[..n]);
-                let (earlier_q, earlier_qd) = (&before_q[..n], &before_qd[..n]);
-                for (j, &(per_v_limit, per_a_limit)) in per_limit.iter().enumerate() {
-                    // Rest before the first sample of a motion from rest.
-                    let before = if !first {
-                        earlier_q[j]
-                    } else if starts_at_rest {
-                        q[j]
-                    } else {
-                        // No sample before a stop's first: its second difference is unknown.
-                        2.0 * q[j] - next[j]
-                    };
-                    let after = next[j];
-                    let difference_speed = (q[j] - before).abs() * per_dt;
-                    let difference_accel = (after - 2.0 * q[j] + before).abs() * per_dt2;
-                    let speed = qd[j].abs().max(difference_speed);
-                    let mut accel = qdd[j].abs().max(difference_accel);
-                    if !first {
-                        // A change of speed faster than the limit over one period counts as
-                        // acceleration too.
-                        accel = accel.max((qd[j] - earlier_qd[j]).abs() * per_dt);
-                    }
-                    // Squared, so that no square root is taken per joint and sample: the
-                    // root of the largest square is the largest factor, to the bit (a
-                    // correctly rounded √(x²) is x).
-                    let velocity_factor = speed * per_v_limit;
-                    let factor_squared =
-                        (velocity_factor * velocity_factor).max(accel * per_a_limit);
-                    if factor_squared > worst_squared {
-                        worst_squared = factor_squared;
-                        demand.worst_fraction = step.fraction;
-                        demand.worst_joint = j;
-                    }
-                }
-                before_q.copy_from_slice(q);
-                before_qd.copy_from_slice(qd);
-                first = false;
-            }
-            demand.factor = f64::sqrt(worst_squared);
-            cursor.into_recording()
-        };
-        self.checkpoints = checkpoints;
-        self.replay = replay;
-        Ok(demand)
-    }
-
     /// A stop on the path from time `t`, at the law's deceleration, made softer where the
     /// joints need it (the brake starts at the speed the motion has at `t`), for the motion
     /// followed `rate` times faster than planned
@@ -514,6 +438,23 @@ pub(crate) fn plan_path(
     // A little headroom so that the re-sampled grid after scaling stays inside the limits.
     const HEADROOM: f64 = 1.002;
     let mut slowdown = 1.0;
+    // The ends first: a line or arc from rest to rest starts and ends its ramps there, where
+    // its joint accelerations are usually the largest (on every slowed motion of the sample
+    // programs the worst sample is the first or the last). When the ends alone need the motion
+    // slowed, the check of every sample at the fastest law could only find that much or more:
+    // it is skipped, and the loop below checks the slowed motion (and slows it further if a
+    // sample elsewhere needs it). Where the worst sample is at an end, the result is the one the
+    // check of every sample would have given, to the bit.
+    if let Some(demand) = motion.ends_demand(robot, options.dt)
+        && demand.factor > 1.0
+        && demand.factor <= options.max_slowdown
+    {
+        slowdown = demand.factor;
+        motion.law = motion
+            .law
+            .time_scaled(demand.factor * HEADROOM)
+            .rounded_to_period(options.dt);
+    }
     for _ in 0..6 {
         let demand = motion
             .check(robot, options.dt)

@@ -45,6 +45,7 @@
 //!   motion's run (a bounded replay; the samples after it are solved again).
 
 pub mod cartesian;
+mod check_pass;
 mod cursor;
 mod error;
 pub mod joint;
