@@ -93,7 +93,8 @@ fn same_configuration(a: &Configuration, b: &Configuration) -> bool {
 const GUESS_ON_STACK: usize = 8;
 
 /// How many of a Cartesian motion's first samples the check pass keeps for the motion's run:
-/// 1024 samples (4.1 s at the default 4 ms period; 48 KiB of joints for a six-joint arm). A
+/// 1024 samples (4.1 s at the default 4 ms period; 48 KiB of joints for a six-joint arm and
+/// 80 KiB of time-law states and poses). A
 /// bound, not the whole motion: the samples after it are solved again one per period.
 pub(crate) const REPLAY_SAMPLES: usize = 1024;
 
@@ -109,6 +110,9 @@ pub(crate) struct Replay {
     joints: Vec<f64>,
     /// Each sample's [`Knot::branch_sign`].
     signs: Vec<Option<bool>>,
+    /// Each sample's time-law state and pose on the path, so that a replay does not evaluate
+    /// them again.
+    states: Vec<(State1d, Pose)>,
     /// The cursor's configuration state after solving the last of them.
     reference: Option<Configuration>,
     recheck: Option<f64>,
@@ -177,7 +181,8 @@ impl<M: Deref<Target = CartesianMotion>, R: Deref<Target = Robot>> CartesianCurs
         let start = motion.start_q.clone();
         let mut cursor = Self::starting_at(motion, robot, dt, 0, start);
         cursor.replaying = cursor.motion.replay.law == Some(cursor.motion.law)
-            && cursor.motion.replay.joints.len() == cursor.motion.replay.len() * cursor.robot.dof();
+            && cursor.motion.replay.joints.len() == cursor.motion.replay.len() * cursor.robot.dof()
+            && cursor.motion.replay.states.len() == cursor.motion.replay.len();
         cursor
     }
 
@@ -192,6 +197,7 @@ impl<M: Deref<Target = CartesianMotion>, R: Deref<Target = Robot>> CartesianCurs
             law: Some(cursor.motion.law),
             joints: Vec::with_capacity(kept * cursor.robot.dof()),
             signs: Vec::with_capacity(kept),
+            states: Vec::with_capacity(kept),
             ..Replay::default()
         });
         cursor
@@ -326,6 +332,7 @@ impl<M: Deref<Target = CartesianMotion>, R: Deref<Target = Robot>> CartesianCurs
         {
             record.joints.extend_from_slice(&q);
             record.signs.push(tracked.branch_sign);
+            record.states.push((state, pose));
             record.reference = self.reference;
             record.recheck = self.recheck;
         }
@@ -354,13 +361,12 @@ impl<M: Deref<Target = CartesianMotion>, R: Deref<Target = Robot>> CartesianCurs
             self.reference = replay.reference;
             self.recheck = replay.recheck;
         }
-        let state = self.motion.law.state(self.time_of(index));
-        let u = state.position;
+        let (state, pose) = replay.states[index - 1];
         Some(Knot {
-            u,
+            u: state.position,
             state,
             q,
-            pose: self.motion.path.pose_at(u),
+            pose,
             branch_sign,
         })
     }

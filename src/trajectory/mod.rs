@@ -41,8 +41,9 @@
 //! - Monitor speed changes mid-motion are not re-planned here: the controller follows the
 //!   trajectory on its own clock (`sim::timescale`); [`Trajectory::stop_from_scaled`] brakes a
 //!   trajectory followed faster than planned.
-//! - A Cartesian motion's check pass keeps the joints of its first 1024 samples for the
-//!   motion's run (a bounded replay; the samples after it are solved again).
+//! - A Cartesian motion's check pass keeps the joints, time-law states and poses of its first
+//!   1024 samples for the motion's run (a bounded replay; the samples after it are solved
+//!   again).
 
 pub mod cartesian;
 mod check_pass;
