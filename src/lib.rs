@@ -21,4 +21,6 @@ pub mod rng;
 pub mod robot;
 pub mod sim;
 pub mod suggest;
+#[cfg(test)]
+mod test_support;
 pub mod trajectory;

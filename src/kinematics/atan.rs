@@ -247,10 +247,7 @@ mod tests {
     #[test]
     fn within_an_ulp_of_libm() {
         let mut rng = ChaCha8Rng::seed_from_u64(0xa7a2);
-        let cases = std::env::var("RPL_PROPTEST_CASES")
-            .ok()
-            .and_then(|v| v.parse::<usize>().ok())
-            .unwrap_or(200_000);
+        let cases = crate::test_support::cases(200_000);
         let mut worst = 0;
         for k in 0..cases {
             let (y, x) = match k % 4 {

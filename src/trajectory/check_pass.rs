@@ -214,14 +214,8 @@ mod tests {
     use super::*;
     use crate::geometry::trans;
     use crate::robot::builtin_robot;
+    use crate::test_support::cases;
     use crate::trajectory::{Motion, MotionRequest, PlanOptions, plan};
-
-    fn cases(default: usize) -> usize {
-        std::env::var("RPL_PROPTEST_CASES")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(default)
-    }
 
     /// Random lines and arcs of the Puma 560 in front of it, at random speeds, each checked at
     /// its planned law and at a law 1.4 times faster (so that the ends need a slowdown): the

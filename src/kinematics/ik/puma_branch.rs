@@ -266,13 +266,7 @@ mod tests {
     use crate::kinematics::ik::chain::StdChain;
     use crate::kinematics::ik::{ArmConfig, puma};
     use crate::robot::{Robot, builtin_robot};
-
-    fn cases(default: usize) -> usize {
-        std::env::var("RPL_PROPTEST_CASES")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(default)
-    }
+    use crate::test_support::cases;
 
     /// The Puma 560 and a variant with every sign and offset the shape allows changed:
     /// α₁ = α₃ = α₄ = −90°, α₅ = +90° kept, α₆ = 30°, d₆ = 60 mm, a shoulder offset and θ
