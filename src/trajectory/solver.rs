@@ -46,26 +46,6 @@ const TRACK_ITERATIONS: usize = 4;
 const TRACK_MAX_STEP: f64 = 5.0;
 
 impl RobotIk {
-    /// The closed-form solution for `target` in the branch `branch` into `q` (resized to the
-    /// seed's joint count), each joint at the turn closest to `seed`; its configuration as the
-    /// solver reports it. `None` without closed-form branches, for a configuration the request
-    /// refuses, or without a solution inside the limits.
-    fn solve_branch_into(
-        &self,
-        target: &Pose,
-        seed: &[f64],
-        branch: Configuration,
-        q: &mut Vec<f64>,
-    ) -> Option<Option<ArmConfig>> {
-        let ik = self.branch_ik.as_ref()?;
-        let config = config_of_words(&branch);
-        if !self.request.accepts(Some(&config)) {
-            return None;
-        }
-        q.clear();
-        q.resize(seed.len(), 0.0);
-        ik.solve_into(target, &config, seed, q).ok()
-    }
     pub fn new(robot: &Robot, request: ConfigRequest) -> Self {
         let branch_ik = BranchIk::new(robot);
         let zeros = vec![0.0; robot.dof()];
@@ -233,9 +213,13 @@ impl CartesianSolver for RobotIk {
         branch: Option<Configuration>,
         reuse: Vec<f64>,
     ) -> Result<Tracked, String> {
-        if let Some(words) = branch {
+        if let (Some(ik), Some(words)) = (&self.branch_ik, branch) {
+            let config = config_of_words(&words);
             let mut q = reuse;
-            if let Some(solved) = self.solve_branch_into(target, seed, words, &mut q)
+            q.clear();
+            q.resize(seed.len(), 0.0);
+            if self.request.accepts(Some(&config))
+                && let Ok(solved) = ik.solve_into(target, &config, seed, &mut q)
                 && q.iter()
                     .zip(seed)
                     .all(|(a, b)| (a - b).abs() <= TRACK_MAX_STEP)
@@ -256,9 +240,16 @@ impl CartesianSolver for RobotIk {
         seed: &[f64],
         branch: Configuration,
     ) -> Option<Vec<f64>> {
-        let mut q = Vec::new();
-        self.solve_branch_into(target, seed, branch, &mut q)?;
-        Some(q)
+        // The closed form `track_in_branch` takes in the branch, without its bound on the step
+        // from the seed (once per motion: the allocating `BranchIk::solve` will do).
+        let ik = self.branch_ik.as_ref()?;
+        let config = config_of_words(&branch);
+        if !self.request.accepts(Some(&config)) {
+            return None;
+        }
+        ik.solve(target, &config, seed)
+            .ok()
+            .map(|solution| solution.joints)
     }
 
     fn configuration(&self, q: &[f64]) -> Option<Configuration> {
