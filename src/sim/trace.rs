@@ -239,13 +239,8 @@ impl<W: Write> TraceWriter<W> {
         Ok(self.out.take().expect("a trace writer is finished once"))
     }
 
-    /// Gives the rows buffered so far to the writer now (without flushing the writer itself).
-    pub(crate) fn write_buffered(&mut self) -> Result<(), OutputError> {
-        self.flush_buffer()
-    }
-
-    /// Gives the buffered rows to the writer.
-    fn flush_buffer(&mut self) -> Result<(), OutputError> {
+    /// Gives the buffered rows to the writer (without flushing the writer itself).
+    pub(crate) fn flush_buffer(&mut self) -> Result<(), OutputError> {
         let Some(out) = &mut self.out else {
             return Ok(());
         };

@@ -488,7 +488,7 @@ fn work<W: Write>(
             Err(mpsc::TryRecvError::Empty) => {
                 // Nothing waiting: the rows so far go to the file now, while the caller is
                 // busy, so that the run's end leaves only its last batch to write.
-                if let Err(err) = writer.write_buffered() {
+                if let Err(err) = writer.flush_buffer() {
                     state.fail(err);
                     return None;
                 }
