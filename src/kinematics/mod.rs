@@ -1,13 +1,11 @@
 //! Kinematics of serial arms: forward kinematics (standard and modified DH, base and tool
 //! included, every link frame), the geometric Jacobian and manipulability, inverse kinematics.
 
-mod atan;
 mod error;
 pub(crate) mod fk;
 pub mod ik;
 mod jacobian;
 
-pub(crate) use atan::atan2;
 pub use error::IkError;
 pub use fk::*;
 pub use ik::{

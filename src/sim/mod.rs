@@ -128,19 +128,6 @@ pub(crate) fn fixed6_into(x: f64, buffer: &mut [u8; FIXED6_MAX_LEN]) -> Option<u
     Some(bytes.len())
 }
 
-/// 10¹ … 10⁹, to count integer digits.
-const POWERS_OF_TEN: [u64; 9] = [
-    10,
-    100,
-    1_000,
-    10_000,
-    100_000,
-    1_000_000,
-    10_000_000,
-    100_000_000,
-    1_000_000_000,
-];
-
 /// "00", "01", …, "99": two decimal digits per table look-up.
 const DIGIT_PAIRS: &[u8; 200] = b"\
 0001020304050607080910111213141516171819\
@@ -168,30 +155,23 @@ fn fixed6_fast(x: f64, buffer: &mut [u8; FIXED6_FAST_LEN]) -> Option<usize> {
     if (fraction.abs() - 0.5).abs() <= 1e-3 {
         return None;
     }
-    let micros = if fraction >= 0.5 {
-        truncated + 1
-    } else if fraction <= -0.5 {
-        truncated - 1
-    } else {
-        truncated
-    };
+    let micros = truncated + i64::from(fraction >= 0.5) - i64::from(fraction <= -0.5);
     // Digits from the right, two at a time: six decimals (in a u32: cheaper division), the
     // point, then at least one integer digit.
     let magnitude = micros.unsigned_abs();
-    let mut whole = magnitude / 1_000_000;
-    // |x·10⁶| < 10¹⁵: at most 9 integer digits, 17 bytes with the sign and the decimals.
-    // All nine comparisons (the powers ascend): no early exit to mispredict.
-    let integer_digits = 1 + POWERS_OF_TEN.iter().filter(|&&p| whole >= p).count();
+    // |x·10⁶| < 10¹⁵: at most 9 integer digits (a u32), 17 bytes with the sign and decimals.
+    let mut whole = (magnitude / 1_000_000) as u32;
+    let decimals = (magnitude % 1_000_000) as u32;
+    let integer_digits = whole.checked_ilog10().unwrap_or(0) as usize + 1;
     let len = usize::from(micros < 0) + integer_digits + 7;
-    let mut at = len;
-    let mut decimals = (magnitude % 1_000_000) as u32;
-    for _ in 0..3 {
-        let pair = (decimals % 100) as usize * 2;
-        decimals /= 100;
-        at -= 2;
-        buffer[at..at + 2].copy_from_slice(&DIGIT_PAIRS[pair..pair + 2]);
-    }
-    at -= 1;
+    let (high, rest) = ((decimals / 10_000) as usize, decimals % 10_000);
+    let (middle, low) = ((rest / 100) as usize, (rest % 100) as usize);
+    let decimals_at = len - 6;
+    buffer[decimals_at..decimals_at + 2].copy_from_slice(&DIGIT_PAIRS[high * 2..high * 2 + 2]);
+    buffer[decimals_at + 2..decimals_at + 4]
+        .copy_from_slice(&DIGIT_PAIRS[middle * 2..middle * 2 + 2]);
+    buffer[decimals_at + 4..decimals_at + 6].copy_from_slice(&DIGIT_PAIRS[low * 2..low * 2 + 2]);
+    let mut at = decimals_at - 1;
     buffer[at] = b'.';
     while whole >= 100 {
         let pair = (whole % 100) as usize * 2;
@@ -208,8 +188,7 @@ fn fixed6_fast(x: f64, buffer: &mut [u8; FIXED6_FAST_LEN]) -> Option<usize> {
         buffer[at] = b'0' + whole as u8;
     }
     if micros < 0 {
-        at -= 1;
-        buffer[at] = b'-';
+        buffer[0] = b'-';
     }
     Some(len)
 }

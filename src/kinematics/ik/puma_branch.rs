@@ -12,8 +12,8 @@ use nalgebra::{Isometry3, Rotation3, Vector3};
 use super::chain::{rz_sin_cos, times_rx_right_angle, times_rz, wrap_deg};
 use super::puma::{COS_SLACK, PumaShape, wrist_label};
 use super::{Elbow, Shoulder, Wrist};
+use crate::geometry::atan2;
 use crate::kinematics::IkError;
-use crate::kinematics::atan2;
 use crate::kinematics::fk::sin_cos_deg;
 
 /// An angle with its sine and cosine.

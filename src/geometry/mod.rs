@@ -5,6 +5,10 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+mod atan;
+
+pub(crate) use atan::atan2;
+
 /// A rigid pose (rotation + translation), millimetres.
 pub type Pose = Isometry3<f64>;
 
@@ -56,16 +60,16 @@ pub fn to_trans(pose: &Pose) -> [f64; 6] {
     let m: &Matrix3<f64> = r.matrix();
     let t = pose.translation.vector;
     let sin_pitch = (m[(0, 2)].powi(2) + m[(1, 2)].powi(2)).sqrt();
-    let pitch = sin_pitch.atan2(m[(2, 2)]);
+    let pitch = atan2(sin_pitch, m[(2, 2)]);
     let (yaw, roll) = if sin_pitch.to_degrees() > EULER_DEGENERATE_DEG {
-        (m[(1, 2)].atan2(m[(0, 2)]), m[(2, 1)].atan2(-m[(2, 0)]))
+        (atan2(m[(1, 2)], m[(0, 2)]), atan2(m[(2, 1)], -m[(2, 0)]))
     } else if m[(2, 2)] > 0.0 {
         // R = Rz(yaw + roll): put it all in roll.
-        (0.0, m[(1, 0)].atan2(m[(0, 0)]))
+        (0.0, atan2(m[(1, 0)], m[(0, 0)]))
     } else {
         // R = Rz(yaw)·Ry(180)·Rz(roll) = Rz(yaw - roll)·Ry(180): with yaw = 0, R = Ry(180)·Rz(roll),
         // whose first row is (-cos roll, sin roll, 0).
-        (0.0, m[(0, 1)].atan2(-m[(0, 0)]))
+        (0.0, atan2(m[(0, 1)], -m[(0, 0)]))
     };
     [
         t.x,
@@ -84,15 +88,15 @@ pub fn to_rpy(pose: &Pose) -> [f64; 6] {
     let m = r.matrix();
     let t = pose.translation.vector;
     let cos_ry = (m[(0, 0)].powi(2) + m[(1, 0)].powi(2)).sqrt();
-    let ry = (-m[(2, 0)]).atan2(cos_ry);
+    let ry = atan2(-m[(2, 0)], cos_ry);
     let (rx, rz) = if cos_ry.to_degrees() > EULER_DEGENERATE_DEG {
-        (m[(2, 1)].atan2(m[(2, 2)]), m[(1, 0)].atan2(m[(0, 0)]))
+        (atan2(m[(2, 1)], m[(2, 2)]), atan2(m[(1, 0)], m[(0, 0)]))
     } else if m[(2, 0)] < 0.0 {
         // ry = +90: R = Ry(90)·Rx(rx - rz) with rz = 0; row 0 is (0, sin rx, cos rx).
-        (m[(0, 1)].atan2(m[(0, 2)]), 0.0)
+        (atan2(m[(0, 1)], m[(0, 2)]), 0.0)
     } else {
         // ry = -90: R = Ry(-90)·Rx(rx + rz) with rz = 0; row 0 is (0, -sin rx, -cos rx).
-        ((-m[(0, 1)]).atan2(-m[(0, 2)]), 0.0)
+        (atan2(-m[(0, 1)], -m[(0, 2)]), 0.0)
     };
     [
         t.x,
@@ -106,7 +110,8 @@ pub fn to_rpy(pose: &Pose) -> [f64; 6] {
 
 /// Maps an angle in degrees to (-180, 180], so that -180 prints as 180 and output is stable.
 pub fn clean_angle(deg: f64) -> f64 {
-    let mut a = deg % 360.0;
+    // `%` is libm's fmod, exact, which leaves |deg| < 360 as it is: atan2's angles skip it.
+    let mut a = if deg.abs() < 360.0 { deg } else { deg % 360.0 };
     if a <= -180.0 {
         a += 360.0;
     } else if a > 180.0 {
