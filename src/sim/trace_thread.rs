@@ -266,7 +266,7 @@ fn copy_error(err: &OutputError) -> OutputError {
 /// Errors of the worker (the writer's I/O errors) are reported by the next [`sample`] call (a
 /// copy, once) and by [`finish`] (the original); after one, later rows are dropped. A panic of
 /// the worker is [`OutputError::WriterThread`], never a panic of the caller. Dropped without
-/// `finish`, it still writes every row and joins the worker; errors are then lost.
+/// `finish`, it still writes every row and waits for the worker; errors are then lost.
 ///
 /// [`sample`]: TraceSink::sample
 /// [`finish`]: TraceSink::finish
@@ -278,7 +278,10 @@ pub struct TraceThread<W: Write + Send + 'static> {
     to_worker: Option<mpsc::SyncSender<Batch>>,
     /// Emptied batches, back from the worker.
     spare: mpsc::Receiver<Batch>,
-    worker: Option<JoinHandle<Option<W>>>,
+    /// The worker; `None` once it has ended (it is not joined when it hands its writer back).
+    worker: Option<JoinHandle<()>>,
+    /// The worker's last word: its writer, or `None` after its error.
+    outcome: mpsc::Receiver<Option<W>>,
     state: Arc<WorkerState>,
     /// Whether the worker's failure has been reported by `sample`.
     reported: bool,
@@ -305,11 +308,16 @@ impl<W: Write + Send + 'static> TraceThread<W> {
         };
         let (to_worker, from_caller) = mpsc::sync_channel(QUEUED_BATCHES);
         let (to_caller, spare) = mpsc::channel();
+        let (to_finisher, outcome) = mpsc::sync_channel(1);
         let state = Arc::new(WorkerState::default());
         let worker_state = Arc::clone(&state);
         let worker = std::thread::Builder::new()
             .name("rpl-trace".into())
-            .spawn(move || work(writer, layout, from_caller, to_caller, &worker_state))
+            .spawn(move || {
+                let out = work(writer, layout, from_caller, to_caller, &worker_state);
+                // The caller waits for this (or for the channel to close if it panicked).
+                let _ = to_finisher.send(out);
+            })
             .map_err(|source| OutputError::Io {
                 what: "trace",
                 source,
@@ -320,6 +328,7 @@ impl<W: Write + Send + 'static> TraceThread<W> {
             to_worker: Some(to_worker),
             spare,
             worker: Some(worker),
+            outcome,
             state,
             reported: false,
             panic: None,
@@ -371,7 +380,7 @@ impl<W: Write + Send + 'static> TraceThread<W> {
         }
         let message = match self.worker.take().map(JoinHandle::join) {
             Some(Err(payload)) => panic_message(payload.as_ref()),
-            _ => "the writer thread stopped".into(),
+            _ => STOPPED.into(),
         };
         self.panic = Some(message.clone());
         Err(OutputError::WriterThread {
@@ -393,8 +402,8 @@ impl<W: Write + Send + 'static> TraceThread<W> {
         }
     }
 
-    /// Sends the last rows, closes the channel and joins the worker; the writer, or the first
-    /// error of the worker. `Ok(None)` when finished before.
+    /// Sends the last rows, closes the channel and waits for the worker; the writer, or the
+    /// first error of the worker. `Ok(None)` when finished before.
     fn shutdown(&mut self) -> Result<Option<W>, OutputError> {
         if let Some(to_worker) = self.to_worker.take()
             && !self.batch.lines.is_empty()
@@ -402,7 +411,7 @@ impl<W: Write + Send + 'static> TraceThread<W> {
             // A worker that has gone reports why below.
             let _ = to_worker.send(std::mem::take(&mut self.batch));
         }
-        let joined = self.worker.take().map(JoinHandle::join);
+        let joined = self.await_worker();
         if let Some(err) = self.state.take_error() {
             return Err(err);
         }
@@ -415,13 +424,34 @@ impl<W: Write + Send + 'static> TraceThread<W> {
         match joined {
             None => Ok(None),
             Some(Ok(out)) => Ok(out),
-            Some(Err(payload)) => Err(OutputError::WriterThread {
+            Some(Err(message)) => Err(OutputError::WriterThread {
                 what: "trace",
-                message: panic_message(payload.as_ref()),
+                message,
             }),
         }
     }
+
+    /// Waits for the worker to hand back its writer (`None` after its error), polling first
+    /// as the worker does for batches; or, when it ended without (it panicked), joins it for
+    /// its panic's message. `None` when the worker has already been waited for.
+    ///
+    /// A worker that handed its writer back has nothing left to do but end, so it is not
+    /// joined: joining would make the caller sleep until the thread's exit wakes it, which on
+    /// a virtual machine costs tens of µs after the last row.
+    fn await_worker(&mut self) -> Option<Result<Option<W>, String>> {
+        let worker = self.worker.take()?;
+        if let Some(out) = poll_then_wait(&self.outcome) {
+            return Some(Ok(out));
+        }
+        Some(match worker.join() {
+            Ok(()) => Err(STOPPED.into()),
+            Err(payload) => Err(panic_message(payload.as_ref())),
+        })
+    }
 }
+
+/// Why the worker stopped when it neither handed back its writer nor panicked.
+const STOPPED: &str = "the writer thread stopped";
 
 impl<W: Write + Send + 'static> TraceSink for TraceThread<W> {
     fn sample(&mut self, sample: &TraceSample<'_>) -> Result<(), OutputError> {
@@ -515,20 +545,26 @@ fn work<W: Write>(
 const POLL_BEFORE_SLEEP: Duration = Duration::from_millis(2);
 
 /// The next batch, or `None` once the caller has finished (every sender gone and the
-/// channel empty): polled for [`POLL_BEFORE_SLEEP`], then waited for.
+/// channel empty): see [`poll_then_wait`].
 fn next_batch(batches: &mpsc::Receiver<Batch>) -> Option<Batch> {
+    poll_then_wait(batches)
+}
+
+/// The next message, or `None` once every sender has gone and the channel is empty: polled
+/// for [`POLL_BEFORE_SLEEP`], then waited for.
+fn poll_then_wait<T>(channel: &mpsc::Receiver<T>) -> Option<T> {
     let started = Instant::now();
     loop {
         // The clock is read every so many polls: it costs more than a poll.
         for _ in 0..64 {
-            match batches.try_recv() {
-                Ok(batch) => return Some(batch),
+            match channel.try_recv() {
+                Ok(message) => return Some(message),
                 Err(mpsc::TryRecvError::Disconnected) => return None,
                 Err(mpsc::TryRecvError::Empty) => std::hint::spin_loop(),
             }
         }
         if started.elapsed() >= POLL_BEFORE_SLEEP {
-            return batches.recv().ok();
+            return channel.recv().ok();
         }
     }
 }
