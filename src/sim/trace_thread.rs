@@ -135,21 +135,33 @@ impl Layout {
         if sample.joints.len() != self.joints || self.servo_columns {
             return false;
         }
-        let start = batch.values.len();
-        self.push(batch, sample);
-        let row = &batch.values[start..];
-        let finite = row.iter().fold(true, |ok, v| ok & v.is_finite());
+        let position = &sample.tool.translation.vector;
         let coords = &sample.tool.rotation.coords;
-        let bounded = coords
+        // The row after `t` and the joints, in the batch's order (see `push`).
+        let rest = [
+            position.x,
+            position.y,
+            position.z,
+            coords.x,
+            coords.y,
+            coords.z,
+            coords.w,
+            sample.hand,
+        ];
+        let finite = (rest.iter().chain(sample.joints))
+            .fold(sample.t.is_finite(), |ok, v| ok & v.is_finite());
+        let bounded = rest[3..7]
             .iter()
             .fold(true, |ok, c| ok & (c.abs() <= SAFE_ROTATION_COORD));
-        if finite && bounded {
-            true
-        } else {
-            batch.values.truncate(start);
-            batch.lines.pop();
-            false
+        if !(finite && bounded) {
+            return false;
         }
+        let values = &mut batch.values;
+        values.push(sample.t);
+        values.extend_from_slice(sample.joints);
+        values.extend_from_slice(&rest);
+        batch.lines.push(sample.line);
+        true
     }
 
     /// Rebuilds the sample of one row (`row` is one stride of a batch) and gives it to `write`.
@@ -609,6 +621,51 @@ mod tests {
             sink.allocated
         );
         sink.finish().unwrap();
+    }
+
+    /// The one-pass `push_if_valid` appends what `push` appends for a valid row, and leaves
+    /// the batch as it was for a row with a non-finite number or a huge rotation coordinate.
+    #[test]
+    fn push_if_valid_is_push_for_valid_rows() {
+        let layout = Layout {
+            joints: 3,
+            servo_columns: false,
+        };
+        let tool = trans(1.0, 2.0, 3.0, 10.0, 90.0, -30.0);
+        let sample = |joints: &'static [f64], t: f64, hand: f64| TraceSample {
+            t,
+            joints,
+            tool: &tool,
+            hand,
+            line: 9,
+            servo: None,
+        };
+        let valid = sample(&[1.0, -2.0, 3.5], 0.004, 40.0);
+        let (mut by_push, mut by_check) = (Batch::default(), Batch::default());
+        layout.push(&mut by_push, &valid);
+        assert!(layout.push_if_valid(&mut by_check, &valid));
+        assert_eq!(by_push.values, by_check.values);
+        assert_eq!(by_push.lines, by_check.lines);
+        for bad in [
+            sample(&[1.0, f64::NAN, 3.0], 0.0, 0.0),
+            sample(&[1.0, 2.0, 3.0], f64::INFINITY, 0.0),
+            sample(&[1.0, 2.0, 3.0], 0.0, f64::NEG_INFINITY),
+        ] {
+            assert!(!layout.push_if_valid(&mut by_check, &bad));
+        }
+        let huge = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(0.0, 0.0, 0.0),
+            nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+                1e200, 0.0, 0.0, 0.0,
+            )),
+        );
+        let huge_row = TraceSample {
+            tool: &huge,
+            ..valid
+        };
+        assert!(!layout.push_if_valid(&mut by_check, &huge_row));
+        assert_eq!(by_push.values, by_check.values, "refused rows left nothing");
+        assert_eq!(by_push.lines, by_check.lines);
     }
 
     /// The stride covers exactly what `push` appends.

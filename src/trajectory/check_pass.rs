@@ -74,11 +74,16 @@ impl DemandScan {
         let (q, next, qd, qdd) = (&q[..n], &next[..n], &qd[..n], &qdd[..n]);
         let (earlier_q, earlier_qd) = (&self.before_q[..n], &self.before_qd[..n]);
         let (per_dt, per_dt2) = (self.per_dt, self.per_dt2);
+        // The scan's state in locals: stores into `self` inside the loop would make the
+        // compiler read the flags and the worst so far again for every joint.
+        let (first, starts_at_rest) = (self.first, self.starts_at_rest);
+        let mut worst_squared = self.worst_squared;
+        let mut worst_joint = None;
         for (j, &(per_v_limit, per_a_limit)) in self.per_limit.iter().enumerate() {
             // Rest before the first sample of a motion from rest.
-            let before = if !self.first {
+            let before = if !first {
                 earlier_q[j]
-            } else if self.starts_at_rest {
+            } else if starts_at_rest {
                 q[j]
             } else {
                 // No sample before a stop's first: its second difference is unknown.
@@ -89,7 +94,7 @@ impl DemandScan {
             let difference_accel = (after - 2.0 * q[j] + before).abs() * per_dt2;
             let speed = qd[j].abs().max(difference_speed);
             let mut accel = qdd[j].abs().max(difference_accel);
-            if !self.first {
+            if !first {
                 // A change of speed faster than the limit over one period counts as
                 // acceleration too.
                 accel = accel.max((qd[j] - earlier_qd[j]).abs() * per_dt);
@@ -99,11 +104,15 @@ impl DemandScan {
             // x).
             let velocity_factor = speed * per_v_limit;
             let factor_squared = (velocity_factor * velocity_factor).max(accel * per_a_limit);
-            if factor_squared > self.worst_squared {
-                self.worst_squared = factor_squared;
-                self.demand.worst_fraction = fraction;
-                self.demand.worst_joint = j;
+            if factor_squared > worst_squared {
+                worst_squared = factor_squared;
+                worst_joint = Some(j);
             }
+        }
+        if let Some(j) = worst_joint {
+            self.worst_squared = worst_squared;
+            self.demand.worst_fraction = fraction;
+            self.demand.worst_joint = j;
         }
         self.seed(q, qd);
     }

@@ -8,7 +8,7 @@ use crate::geometry::Pose;
 use crate::interp::engine::Engine;
 use crate::interp::error::ValueError;
 use crate::interp::functions::{
-    EncodeItem, FormatSpec, FunctionKind, MachineState, SpeedSetting, call_machine, call_pure,
+    EncodeItem, FormatSpec, FunctionKind, MachineState, SpeedSetting, call_machine_of, call_pure,
     lookup,
 };
 use crate::interp::ops::{self, BinaryOp, UnaryOp};
@@ -209,8 +209,8 @@ impl Engine {
                     .map_err(|e| RuntimeError::new(e, expr.span))
             }
             ExprKind::Call { function, args, .. } => {
-                let name = function.text.to_ascii_uppercase();
-                let info = lookup(&name).ok_or_else(|| {
+                // The table's look-up ignores case: no upper-case copy of the name.
+                let info = lookup(&function.text).ok_or_else(|| {
                     RuntimeError::new(
                         ValueError::UnknownFunction {
                             name: function.text.clone(),
@@ -238,7 +238,7 @@ impl Engine {
                         controller: &self.controller,
                         triggered: self.triggered,
                     };
-                    call_machine(info.name, &values, &view)
+                    call_machine_of(info, &values, &view)
                 };
                 result.map_err(|e| place(e, expr))
             }

@@ -4,7 +4,7 @@
 
 use crate::geometry::Pose;
 use crate::interp::error::ValueError;
-use crate::interp::functions::{FunctionKind, check_arity, lookup};
+use crate::interp::functions::{FunctionInfo, FunctionKind, check_arity, lookup};
 use crate::interp::value::Value;
 
 /// Which speed `SPEED(n)` reads.
@@ -63,6 +63,21 @@ pub fn call_machine(
         .ok_or_else(|| ValueError::UnknownFunction {
             name: name.to_string(),
         })?;
+    call_machine_of(function, args, state)
+}
+
+/// [`call_machine`] for a function already looked up (the interpreter has its table entry);
+/// a function of another kind is unknown here.
+pub fn call_machine_of(
+    function: &'static FunctionInfo,
+    args: &[Value],
+    state: &dyn MachineState,
+) -> Result<Value, ValueError> {
+    if function.kind != FunctionKind::Machine {
+        return Err(ValueError::UnknownFunction {
+            name: function.name.to_string(),
+        });
+    }
     check_arity(function, args.len())?;
     let n = function.name;
     let whole = |i: usize| -> Result<i64, ValueError> {
@@ -122,7 +137,7 @@ pub fn call_machine(
         "TRIGGERED" => Value::from_bool(state.triggered()),
         _ => {
             return Err(ValueError::UnknownFunction {
-                name: name.to_string(),
+                name: n.to_string(),
             });
         }
     };

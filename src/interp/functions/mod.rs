@@ -14,7 +14,7 @@ pub mod math;
 pub mod string;
 
 pub use location::decompose;
-pub use machine::{MachineState, SpeedSetting, call_machine, defined};
+pub use machine::{MachineState, SpeedSetting, call_machine, call_machine_of, defined};
 pub use math::{RandomSource, SplitMix64};
 pub use string::{EncodeItem, FormatSpec, encode, format_number, parse_format_spec};
 
