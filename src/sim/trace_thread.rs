@@ -275,6 +275,10 @@ fn copy_error(err: &OutputError) -> OutputError {
 /// A trace written by a worker thread: same checks, same errors, same bytes as
 /// [`TraceFile`](crate::sim::TraceFile).
 ///
+/// Worth it only with a second CPU for the worker: between batches it polls, and on a single
+/// CPU that time is taken from the run loop (tower.rpl with its trace, pinned to one CPU: 7.9
+/// ms per run against 3.4 ms with `TraceFile`). `rpl run` picks `TraceFile` there.
+///
 /// Errors of the worker (the writer's I/O errors) are reported by the next [`sample`] call (a
 /// copy, once) and by [`finish`] (the original); after one, later rows are dropped. A panic of
 /// the worker is [`OutputError::WriterThread`], never a panic of the caller. Dropped without
