@@ -117,7 +117,7 @@ fn shoulder(
             deficit_mm: needed - radial,
         });
     }
-    let candidates = if radial < 1e-9 {
+    if radial < 1e-9 {
         // On joint 1's axis (D = 0): joint 1 is free and keeps the hint.
         let hint = Angle::from_deg(theta1_hint_deg);
         let behind = Angle {
@@ -125,35 +125,42 @@ fn shoulder(
             sin: -hint.sin,
             cos: -hint.cos,
         };
-        [hint, behind]
-    } else {
-        let (cos_phi, sin_phi) = (wc.x / radial, wc.y / radial);
-        let sin_delta = (-shape.s1 * shape.offset / radial).clamp(-1.0, 1.0);
-        let cos_delta = (1.0 - sin_delta * sin_delta).sqrt();
-        // cos and sin of φ − δ, and of φ − π + δ = −(cos, sin) of φ + δ.
-        let ahead = (
-            cos_phi * cos_delta + sin_phi * sin_delta,
-            sin_phi * cos_delta - cos_phi * sin_delta,
-        );
-        let behind = (
-            -(cos_phi * cos_delta - sin_phi * sin_delta),
-            -(sin_phi * cos_delta + cos_phi * sin_delta),
-        );
-        [ahead, behind].map(|(cos, sin)| Angle {
-            rad: atan2(sin, cos),
-            sin,
-            cos,
-        })
-    };
-    Ok(candidates.into_iter().find(|theta1| {
-        let reach = theta1.cos * wc.x + theta1.sin * wc.y;
-        let label = if reach >= 0.0 {
-            Shoulder::Righty
-        } else {
-            Shoulder::Lefty
-        };
-        label == want
+        return Ok([hint, behind]
+            .into_iter()
+            .find(|theta1| shoulder_label(theta1.cos, theta1.sin, wc) == want));
+    }
+    let (cos_phi, sin_phi) = (wc.x / radial, wc.y / radial);
+    let sin_delta = (-shape.s1 * shape.offset / radial).clamp(-1.0, 1.0);
+    let cos_delta = (1.0 - sin_delta * sin_delta).sqrt();
+    // cos and sin of φ − δ, and of φ − π + δ = −(cos, sin) of φ + δ.
+    let ahead = (
+        cos_phi * cos_delta + sin_phi * sin_delta,
+        sin_phi * cos_delta - cos_phi * sin_delta,
+    );
+    let behind = (
+        -(cos_phi * cos_delta - sin_phi * sin_delta),
+        -(sin_phi * cos_delta + cos_phi * sin_delta),
+    );
+    // The label first, from the sine and cosine alone: only the wanted one's angle is taken.
+    let wanted = [ahead, behind]
+        .into_iter()
+        .find(|&(cos, sin)| shoulder_label(cos, sin, wc) == want);
+    Ok(wanted.map(|(cos, sin)| Angle {
+        rad: atan2(sin, cos),
+        sin,
+        cos,
     }))
+}
+
+/// The shoulder of joint 1 at the angle with cosine `cos` and sine `sin`: righty when the wrist
+/// centre `wc` is ahead along x₁ (its reach is not negative).
+fn shoulder_label(cos: f64, sin: f64, wc: &Vector3<f64>) -> Shoulder {
+    let reach = cos * wc.x + sin * wc.y;
+    if reach >= 0.0 {
+        Shoulder::Righty
+    } else {
+        Shoulder::Lefty
+    }
 }
 
 /// θ₂ and ψ (θ₃ plus the forearm's constant angle) of the planar two-link arm that puts the
