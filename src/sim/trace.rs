@@ -126,18 +126,12 @@ impl<W: Write> TraceWriter<W> {
 
     /// Appends one row.
     pub fn write(&mut self, sample: &TraceSample<'_>) -> Result<(), OutputError> {
-        if sample.joints.len() != self.joints {
-            return Err(OutputError::JointCount {
-                expected: self.joints,
-                found: sample.joints.len(),
-            });
-        }
         let position = sample.tool.translation.vector;
         let angles = self.angles(sample.tool);
         let pose = [
             position.x, position.y, position.z, angles[0], angles[1], angles[2],
         ];
-        let servo = self.check_row(sample, &pose)?;
+        let servo = check_sample(sample, &pose, self.joints, self.servo_columns)?;
         match self.fill_row(sample, &pose, servo) {
             Some(len) => self.buffer.extend_from_slice(&self.row_text[..len]),
             None => {
@@ -149,65 +143,6 @@ impl<W: Write> TraceWriter<W> {
             self.flush_buffer()?;
         }
         Ok(())
-    }
-
-    /// Refuses a row with a non-finite number (the first column that has one is named) or,
-    /// in a trace with servo columns, without a measured joint and an error per joint. Returns
-    /// the servo columns to write.
-    fn check_row<'s>(
-        &self,
-        sample: &TraceSample<'s>,
-        pose: &[f64; 6],
-    ) -> Result<Option<ServoColumns<'s>>, OutputError> {
-        let all_finite = sample.t.is_finite()
-            & sample.joints.iter().fold(true, |ok, j| ok & j.is_finite())
-            & pose.iter().fold(true, |ok, c| ok & c.is_finite())
-            & sample.hand.is_finite();
-        if !all_finite {
-            const POSE: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
-            let named = std::iter::once(("t".to_string(), sample.t))
-                .chain((sample.joints.iter().enumerate()).map(|(i, &j)| (format!("j{}", i + 1), j)))
-                .chain(POSE.iter().zip(pose).map(|(n, &c)| (n.to_string(), c)))
-                .chain(std::iter::once(("hand".to_string(), sample.hand)));
-            for (field, value) in named {
-                if !value.is_finite() {
-                    return Err(OutputError::NotFinite {
-                        what: "trace",
-                        field,
-                        value,
-                    });
-                }
-            }
-        }
-        if !self.servo_columns {
-            return Ok(None);
-        }
-        // Both must have a column per joint (the first that does not is reported).
-        let found = sample.servo.map_or(0, |s| {
-            if s.measured.len() != self.joints {
-                s.measured.len()
-            } else {
-                s.error.len()
-            }
-        });
-        let Some(servo) = sample.servo.filter(|_| found == self.joints) else {
-            return Err(OutputError::JointCount {
-                expected: self.joints,
-                found,
-            });
-        };
-        for (prefix, values) in [("m", servo.measured), ("e", servo.error)] {
-            for (i, &x) in values.iter().enumerate() {
-                if !x.is_finite() {
-                    return Err(OutputError::NotFinite {
-                        what: "trace",
-                        field: format!("{prefix}{}", i + 1),
-                        value: x,
-                    });
-                }
-            }
-        }
-        Ok(Some(servo))
     }
 
     /// Formats a checked row, with its line break, at the start of `row_text`; its length, or
@@ -302,6 +237,74 @@ impl<W: Write> Drop for TraceWriter<W> {
     fn drop(&mut self) {
         let _ = self.flush_buffer();
     }
+}
+
+/// Refuses a row of a trace with `joints` joints (and the servo columns when `servo_columns`)
+/// as [`TraceWriter::write`] does: a wrong joint count, a non-finite number (the first column
+/// that has one is named; `pose` is the row's x, y, z, yaw, pitch, roll), or servo columns
+/// without a measured joint and an error per joint. Returns the servo columns to write. The
+/// trace thread checks its samples with it too, so both refuse the same sample alike.
+pub(crate) fn check_sample<'s>(
+    sample: &TraceSample<'s>,
+    pose: &[f64; 6],
+    joints: usize,
+    servo_columns: bool,
+) -> Result<Option<ServoColumns<'s>>, OutputError> {
+    if sample.joints.len() != joints {
+        return Err(OutputError::JointCount {
+            expected: joints,
+            found: sample.joints.len(),
+        });
+    }
+    let all_finite = sample.t.is_finite()
+        & sample.joints.iter().fold(true, |ok, j| ok & j.is_finite())
+        & pose.iter().fold(true, |ok, c| ok & c.is_finite())
+        & sample.hand.is_finite();
+    if !all_finite {
+        const POSE: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
+        let named = std::iter::once(("t".to_string(), sample.t))
+            .chain((sample.joints.iter().enumerate()).map(|(i, &j)| (format!("j{}", i + 1), j)))
+            .chain(POSE.iter().zip(pose).map(|(n, &c)| (n.to_string(), c)))
+            .chain(std::iter::once(("hand".to_string(), sample.hand)));
+        for (field, value) in named {
+            if !value.is_finite() {
+                return Err(OutputError::NotFinite {
+                    what: "trace",
+                    field,
+                    value,
+                });
+            }
+        }
+    }
+    if !servo_columns {
+        return Ok(None);
+    }
+    // Both must have a column per joint (the first that does not is reported).
+    let found = sample.servo.map_or(0, |s| {
+        if s.measured.len() != joints {
+            s.measured.len()
+        } else {
+            s.error.len()
+        }
+    });
+    let Some(servo) = sample.servo.filter(|_| found == joints) else {
+        return Err(OutputError::JointCount {
+            expected: joints,
+            found,
+        });
+    };
+    for (prefix, values) in [("m", servo.measured), ("e", servo.error)] {
+        for (i, &x) in values.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(OutputError::NotFinite {
+                    what: "trace",
+                    field: format!("{prefix}{}", i + 1),
+                    value: x,
+                });
+            }
+        }
+    }
+    Ok(Some(servo))
 }
 
 /// Writes the text of `x` (finite) at `text[at..]`, from the column's memo when `x` is its

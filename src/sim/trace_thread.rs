@@ -20,6 +20,7 @@ use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector4};
 
 use crate::geometry::{Pose, to_trans};
 use crate::sim::sink::TraceSink;
+use crate::sim::trace::check_sample;
 use crate::sim::{OutputError, ServoColumns, TraceSample, TraceWriter};
 
 /// Rows per batch sent to the worker: large enough that the channel's cost per batch is
@@ -74,41 +75,14 @@ impl Layout {
         }
     }
 
-    /// Refuses `sample` as [`TraceWriter::write`] would, with the same error, in the same
-    /// order of columns.
+    /// Refuses `sample` as [`TraceWriter::write`] would, with the same error: by the same
+    /// check ([`check_sample`]). Only rows that [`Layout::push_if_valid`] does not take come
+    /// here, so the angles are computed in full.
     fn check(self, sample: &TraceSample<'_>) -> Result<(), OutputError> {
-        if sample.joints.len() != self.joints {
-            return Err(OutputError::JointCount {
-                expected: self.joints,
-                found: sample.joints.len(),
-            });
-        }
-        finite(|| "t".into(), sample.t)?;
-        for (i, &j) in sample.joints.iter().enumerate() {
-            finite(|| format!("j{}", i + 1), j)?;
-        }
         let position = sample.tool.translation.vector;
-        finite(|| "x".into(), position.x)?;
-        finite(|| "y".into(), position.y)?;
-        finite(|| "z".into(), position.z)?;
-        let coords = &sample.tool.rotation.coords;
-        // NaN fails the comparison too.
-        if !coords.iter().all(|c| c.abs() <= SAFE_ROTATION_COORD) {
-            let [_, _, _, yaw, pitch, roll] = to_trans(sample.tool);
-            finite(|| "yaw".into(), yaw)?;
-            finite(|| "pitch".into(), pitch)?;
-            finite(|| "roll".into(), roll)?;
-        }
-        finite(|| "hand".into(), sample.hand)?;
-        if self.servo_columns {
-            let servo = servo_of(sample, self.joints)?;
-            for (prefix, values) in [("m", servo.measured), ("e", servo.error)] {
-                for (i, &x) in values.iter().enumerate() {
-                    finite(|| format!("{prefix}{}", i + 1), x)?;
-                }
-            }
-        }
-        Ok(())
+        let [_, _, _, yaw, pitch, roll] = to_trans(sample.tool);
+        let pose = [position.x, position.y, position.z, yaw, pitch, roll];
+        check_sample(sample, &pose, self.joints, self.servo_columns).map(|_| ())
     }
 
     /// Appends a checked sample's numbers to `batch`.
@@ -191,36 +165,6 @@ impl Layout {
             line,
             servo,
         })
-    }
-}
-
-fn finite(field: impl FnOnce() -> String, value: f64) -> Result<(), OutputError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(OutputError::NotFinite {
-            what: "trace",
-            field: field(),
-            value,
-        })
-    }
-}
-
-/// The servo columns of `sample`, which must have `joints` measured joints and errors.
-fn servo_of<'a>(sample: &TraceSample<'a>, joints: usize) -> Result<ServoColumns<'a>, OutputError> {
-    let found = sample.servo.map_or(0, |s| {
-        if s.measured.len() != joints {
-            s.measured.len()
-        } else {
-            s.error.len()
-        }
-    });
-    match sample.servo {
-        Some(servo) if found == joints => Ok(servo),
-        _ => Err(OutputError::JointCount {
-            expected: joints,
-            found,
-        }),
     }
 }
 
