@@ -155,13 +155,15 @@ pub fn run(args: Args) -> Status {
     if args.trace.is_some() {
         let servo_columns = servo == ServoMode::Pid;
         let out = trace_buffer.clone();
+        fn boxed(sink: impl TraceSink + 'static) -> Box<dyn TraceSink> {
+            Box::new(sink)
+        }
         let sink = if trace_worker_wanted(std::thread::available_parallelism().ok()) {
-            TraceThread::spawn(out, joints, servo_columns)
-                .map(|s| Box::new(s) as Box<dyn TraceSink>)
+            TraceThread::spawn(out, joints, servo_columns).map(boxed)
         } else if servo_columns {
-            TraceFile::with_servo_columns(out, joints).map(|s| Box::new(s) as Box<dyn TraceSink>)
+            TraceFile::with_servo_columns(out, joints).map(boxed)
         } else {
-            TraceFile::new(out, joints).map(|s| Box::new(s) as Box<dyn TraceSink>)
+            TraceFile::new(out, joints).map(boxed)
         };
         match sink {
             Ok(sink) => engine.controller_mut().set_trace_sink(sink),
