@@ -460,7 +460,8 @@ fn work<W: Write>(
     state: &WorkerState,
 ) -> Option<W> {
     let stride = layout.stride();
-    let mut next = next_batch(&batches);
+    // `None` once the caller has finished: every sender gone and the channel empty.
+    let mut next = poll_then_wait(&batches);
     while let Some(mut batch) = next {
         for (row, &line) in batch.values.chunks_exact(stride).zip(&batch.lines) {
             if let Err(err) = layout.replay(row, line, |sample| writer.write(sample)) {
@@ -482,7 +483,7 @@ fn work<W: Write>(
                     state.fail(err);
                     return None;
                 }
-                next_batch(&batches)
+                poll_then_wait(&batches)
             }
         };
     }
@@ -503,12 +504,6 @@ fn work<W: Write>(
 /// interpreter stretch) are well under this, so a run to the end never wakes the worker; a
 /// program waiting on PROMPT sleeps it after this long.
 const POLL_BEFORE_SLEEP: Duration = Duration::from_millis(2);
-
-/// The next batch, or `None` once the caller has finished (every sender gone and the
-/// channel empty): see [`poll_then_wait`].
-fn next_batch(batches: &mpsc::Receiver<Batch>) -> Option<Batch> {
-    poll_then_wait(batches)
-}
 
 /// The next message, or `None` once every sender has gone and the channel is empty: polled
 /// for [`POLL_BEFORE_SLEEP`], then waited for.
