@@ -2,8 +2,8 @@
 //! and for the Euler angles of [`to_trans`](super::to_trans) and [`to_rpy`](super::to_rpy),
 //! which the trace takes per row: about twice as fast as the platform's libm and the same bits
 //! on every platform (plain arithmetic, no libm), so a trace's angles do not depend on the
-//! platform's libm. Within 1 ulp of libm's result (tested over the whole circle; 5 million cases with
-//! `RPL_PROPTEST_CASES=5000000`).
+//! platform's libm. Within 1 ulp of libm's result (tested over the whole circle; 5 million
+//! cases with `RPL_PROPTEST_CASES=5000000`).
 //!
 //! Method: the quotient a = min(|x|, |y|)/max(|x|, |y|) in [0, 1] is reduced by the nearest of
 //! the table points cᵢ = i/64 (i ≥ 2), atan(a) = atan(cᵢ) + atan(t) with
