@@ -437,6 +437,10 @@ pub(crate) fn plan_path(
     };
     // A little headroom so that the re-sampled grid after scaling stays inside the limits.
     const HEADROOM: f64 = 1.002;
+    let slowed = |law: &TimeLaw, factor: f64| {
+        law.time_scaled(factor * HEADROOM)
+            .rounded_to_period(options.dt)
+    };
     let mut slowdown = 1.0;
     // The ends first: a line or arc from rest to rest starts and ends its ramps there, where
     // its joint accelerations are usually the largest (on every slowed motion of the sample
@@ -450,10 +454,7 @@ pub(crate) fn plan_path(
         && demand.factor <= options.max_slowdown
     {
         slowdown = demand.factor;
-        motion.law = motion
-            .law
-            .time_scaled(demand.factor * HEADROOM)
-            .rounded_to_period(options.dt);
+        motion.law = slowed(&motion.law, demand.factor);
     }
     for _ in 0..6 {
         let demand = motion
@@ -467,10 +468,7 @@ pub(crate) fn plan_path(
         if slowdown > options.max_slowdown {
             return Err(too_slow(&demand, slowdown, options.max_slowdown));
         }
-        motion.law = motion
-            .law
-            .time_scaled(factor * HEADROOM)
-            .rounded_to_period(options.dt);
+        motion.law = slowed(&motion.law, factor);
     }
     // Scaling converges in a round or two for a path the solver follows smoothly (joint speeds
     // scale with 1/k, accelerations with 1/k²); one that still needs more is turning a joint

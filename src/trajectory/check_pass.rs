@@ -173,7 +173,9 @@ impl CartesianMotion {
     /// that the branch is not yet known), or when solving fails: the check of every sample
     /// then says why.
     pub(super) fn ends_demand(&self, robot: &Robot, dt: f64) -> Option<Demand> {
-        let last = (self.law.duration() / dt).round() as usize;
+        // The cursor from the start knows the index of the last sample.
+        let mut start = CartesianCursor::starting_at(self, robot, dt, 0, self.start_q.clone());
+        let last = start.last_index;
         if last < 4 * END_SAMPLES || self.start_singular {
             return None;
         }
@@ -195,7 +197,6 @@ impl CartesianMotion {
             }
             Some(())
         };
-        let mut start = CartesianCursor::starting_at(self, robot, dt, 0, self.start_q.clone());
         for _ in 0..END_SAMPLES {
             take(&mut start, &mut scan, true)?;
         }
