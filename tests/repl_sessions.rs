@@ -216,7 +216,7 @@ fn store_of_a_missing_directory_leaves_nothing_behind() {
     feed(&mut s, "x = 1");
     let out = s.handle_line(&format!("STORE {}", dir.join("no/such/dir/f.v2").display()));
     assert_eq!(out.errors, 1, "{}", out.text);
-    assert!(out.text.contains("rpl::monitor::file"), "{}", out.text);
+    assert!(out.text.contains("rpl::file::no_directory"), "{}", out.text);
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
 }
 

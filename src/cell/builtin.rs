@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use crate::fsutil::{FileError, InputKind};
+
 use super::Cell;
 use super::error::CellFileError;
 use super::file::parse_cell;
@@ -50,6 +52,14 @@ fn builtins_help() -> String {
     )
 }
 
+/// The file a `--cell` argument names, or `None` for a built-in cell (a built-in name wins
+/// over a file of the same name, as in [`load_cell`]).
+pub fn cell_file(name_or_path: &str) -> Option<&Path> {
+    builtin_cell_source(name_or_path)
+        .is_none()
+        .then(|| Path::new(name_or_path))
+}
+
 /// Resolves a `--cell` argument: a built-in cell's name, else the path of a cell file.
 pub fn load_cell(name_or_path: &str) -> Result<Cell, CellFileError> {
     if let Some(text) = builtin_cell_source(name_or_path) {
@@ -63,11 +73,17 @@ pub fn load_cell(name_or_path: &str) -> Result<Cell, CellFileError> {
             help: builtins_help(),
         });
     }
-    let text = std::fs::read_to_string(path).map_err(|err| CellFileError::Unreadable {
-        path: name_or_path.to_owned(),
-        reason: err.to_string(),
-        help: builtins_help(),
-    })?;
+    let text =
+        crate::fsutil::read_text(path, "cell file", InputKind::Source).map_err(
+            |err| match err {
+                FileError::Unreadable { reason, .. } => CellFileError::Unreadable {
+                    path: name_or_path.to_owned(),
+                    reason,
+                    help: builtins_help(),
+                },
+                other => CellFileError::File(other),
+            },
+        )?;
     parse_cell(&text, name_or_path)
 }
 

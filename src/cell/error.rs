@@ -270,6 +270,11 @@ pub enum CellFileError {
         help: String,
     },
 
+    /// The cell file is a directory, or larger than RPL reads (`rpl::file::*`).
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    File(crate::fsutil::FileError),
+
     /// Neither a built-in cell nor an existing file.
     #[error("unknown cell `{name}`")]
     #[diagnostic(code(rpl::cell::unknown_cell))]

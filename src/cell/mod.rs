@@ -21,7 +21,9 @@ mod layout;
 mod rules;
 mod walk;
 
-pub use builtin::{DEFAULT_CELL, builtin_cell, builtin_cell_names, builtin_cell_source, load_cell};
+pub use builtin::{
+    DEFAULT_CELL, builtin_cell, builtin_cell_names, builtin_cell_source, cell_file, load_cell,
+};
 pub use colour::{COLOUR_NAMES, DEFAULT_COLOUR, colour_rgb};
 pub use error::{CellFileError, CellSource};
 pub use file::{DEFAULT_BOX_MASS, DEFAULT_TABLE_STIFFNESS, SENSOR_KINDS, parse_cell};

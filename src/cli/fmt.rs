@@ -1,16 +1,18 @@
 //! `rpl fmt FILE [--check]`: rewrite a module in canonical form (spec section 6).
 //!
-//! Without `--check` the file is rewritten in place atomically: the result goes to a temporary
-//! file in the same directory, which then replaces the original by rename (a crash leaves either
-//! the old or the new file, never half of one). With `--check` nothing is written: a file that
-//! is not formatted is shown as a unified diff (no context lines) and the exit status is 1.
-//! A file with syntax errors is never formatted: its diagnostics are printed, exit status 2.
+//! Without `--check` the file is rewritten through [`crate::fsutil::write`]: atomically (a
+//! temporary file in the same directory renamed over it, so a crash leaves either the old or
+//! the new file, never half of one), through a symbolic link to the file it points to, with its
+//! permissions; a file with several hard links is rewritten in place, after a copy of its old
+//! text is kept next to it, so that every name sees the new text. With `--check` nothing is
+//! written: a file that is not formatted is shown as a unified diff (no context lines) and the
+//! exit status is 1. A file with syntax errors is never formatted: its diagnostics are
+//! printed, exit status 2; so is a file that cannot be read or written.
 
-use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use super::{Status, eprint_diagnostic};
+use super::{Status, eprint_diagnostic, files};
+use crate::fsutil::OutputFile;
 
 /// Arguments of `rpl fmt`.
 #[derive(Debug, clap::Args)]
@@ -26,12 +28,9 @@ pub struct Args {
 pub fn run(args: Args) -> Status {
     let path = &args.file;
     let display = path.display().to_string();
-    let source = match fs::read_to_string(path) {
+    let source = match files::read_module(path) {
         Ok(source) => source,
-        Err(err) => {
-            eprintln!("rpl fmt: cannot read {display}: {err}");
-            return Status::BadInput;
-        }
+        Err(status) => return status,
     };
     let formatted = match crate::format::format_module(&source) {
         Ok(formatted) => formatted,
@@ -54,42 +53,10 @@ pub fn run(args: Args) -> Status {
         print!("{}", unified_diff(&display, &source, &formatted));
         return Status::Failed;
     }
-    match write_atomically(path, &formatted) {
+    match crate::fsutil::write(&OutputFile::new("module", path), formatted.as_bytes()) {
         Ok(()) => Status::Success,
-        Err(err) => {
-            eprintln!("rpl fmt: cannot write {display}: {err}");
-            Status::BadInput
-        }
+        Err(err) => files::report(&err),
     }
-}
-
-/// Writes `text` to a temporary file next to `path` (or the file a link points to), with its
-/// permissions, then renames it over the file.
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    // Through a symbolic link, rewrite the file it points to, not the link.
-    let resolved = fs::canonicalize(path)?;
-    let path = resolved.as_path();
-    let directory = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .map(|name| name.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temporary = directory.join(format!(".{file_name}.rpl-fmt.{}", std::process::id()));
-    let result = (|| {
-        let mut file = fs::File::create(&temporary)?;
-        file.write_all(text.as_bytes())?;
-        file.sync_all()?;
-        drop(file);
-        fs::set_permissions(&temporary, fs::metadata(path)?.permissions())?;
-        fs::rename(&temporary, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&temporary);
-    }
-    result
 }
 
 /// A unified diff without context lines: one `@@` hunk per run of changed lines.

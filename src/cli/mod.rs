@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 mod check;
 mod check_static;
 mod eval;
+mod files;
 mod fk;
 mod fmt;
 mod ik;

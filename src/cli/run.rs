@@ -6,9 +6,9 @@
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
 
-use super::{Status, eprint_diagnostic};
+use super::{Status, eprint_diagnostic, files};
 use crate::cell::{DEFAULT_CELL, load_cell};
-use crate::fsutil::write_atomic;
+use crate::fsutil::{InputFile, OutputFile};
 use crate::interp::{EngineOptions, Finish, Host, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 use crate::sim::{
@@ -42,10 +42,11 @@ pub struct Args {
     /// one (as `rpl test` does), else `tower`
     #[arg(long)]
     pub cell: Option<String>,
-    /// Write the joint trace (CSV, one row per control period)
+    /// Write the joint trace (CSV, one row per control period); `-` for standard output (the
+    /// program's TYPE output and the summary then go to standard error)
     #[arg(long)]
     pub trace: Option<PathBuf>,
-    /// Write the events (JSON Lines)
+    /// Write the events (JSON Lines); `-` for standard output
     #[arg(long)]
     pub events: Option<PathBuf>,
     /// Control period, seconds
@@ -66,22 +67,27 @@ pub enum ServoArg {
     Pid,
 }
 
-/// TYPE on stdout, PROMPT from stdin.
-struct Terminal;
+/// TYPE on stdout (on stderr when an output goes to stdout), PROMPT from stdin.
+struct Terminal {
+    to_stderr: bool,
+}
 
 impl Host for Terminal {
     fn type_line(&mut self, text: &str) {
-        say(format_args!("{text}\n"));
+        say(self.to_stderr, format_args!("{text}\n"));
     }
 
     fn prompt(&mut self, text: &str) -> Option<String> {
-        say(format_args!("{text}"));
+        say(self.to_stderr, format_args!("{text}"));
         let _ = std::io::stdout().flush();
         let mut answer = String::new();
         let read = std::io::stdin().lock().read_line(&mut answer);
         // Piped input is not echoed by a terminal: echo it, so the transcript reads as typed.
         if !std::io::stdin().is_terminal() {
-            say(format_args!("{}\n", answer.trim_end_matches(['\r', '\n'])));
+            say(
+                self.to_stderr,
+                format_args!("{}\n", answer.trim_end_matches(['\r', '\n'])),
+            );
         }
         match read {
             Ok(0) | Err(_) => None,
@@ -98,13 +104,26 @@ pub fn run(args: Args) -> Status {
         );
         return Status::BadInput;
     }
+    let cell_name = args
+        .cell
+        .clone()
+        .unwrap_or_else(|| default_cell_for(&args.file));
+    // Every output is checked against the inputs and each other before anything runs.
+    let outputs: Vec<OutputFile> = [("trace", &args.trace), ("events", &args.events)]
+        .into_iter()
+        .filter_map(|(role, path)| path.as_ref().map(|path| OutputFile::or_stdout(role, path)))
+        .collect();
+    let mut inputs = vec![InputFile::new("program", &args.file)];
+    inputs.extend(files::robot_input(&args.robot));
+    inputs.extend(files::cell_input(&cell_name));
+    if let Err(status) = files::check(&inputs, &outputs) {
+        return status;
+    }
+    let to_stderr = outputs.iter().any(OutputFile::is_stdout);
     let name = args.file.display().to_string();
-    let source = match std::fs::read(&args.file) {
-        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-        Err(err) => {
-            eprintln!("rpl run: cannot read {name}: {err}");
-            return Status::BadInput;
-        }
+    let source = match files::read_module(&args.file) {
+        Ok(source) => source,
+        Err(status) => return status,
     };
     let robot = match load_robot(&args.robot) {
         Ok(robot) => robot,
@@ -113,10 +132,6 @@ pub fn run(args: Args) -> Status {
             return Status::BadInput;
         }
     };
-    let cell_name = args
-        .cell
-        .clone()
-        .unwrap_or_else(|| default_cell_for(&args.file));
     let cell = match load_cell(&cell_name) {
         Ok(cell) => cell,
         Err(err) => {
@@ -182,7 +197,7 @@ pub fn run(args: Args) -> Status {
         eprint_diagnostic(&err);
         return Status::BadInput;
     }
-    let mut host = Terminal;
+    let mut host = Terminal { to_stderr };
     let outcome = loop {
         match engine.run_to_end(&mut host, STEP_BUDGET) {
             RunOutcome::Paused { line } => {
@@ -213,35 +228,41 @@ pub fn run(args: Args) -> Status {
         eprint_diagnostic(&err);
         status = Status::Failed;
     }
-    for (path, bytes, what) in [
-        (&args.trace, trace_buffer.bytes(), "trace"),
-        (&args.events, events_buffer.bytes(), "events"),
-    ] {
-        if let Some(path) = path
-            && let Err(err) = write_atomic(path, &bytes)
-        {
-            eprintln!(
-                "rpl run: cannot write the {what} to {}: {err}",
-                path.display()
-            );
-            status = Status::Failed;
+    // An output that cannot be written is exit status 2 whatever the program did: the file
+    // the user asked for is not there.
+    for output in &outputs {
+        let bytes = if output.role == "trace" {
+            trace_buffer.bytes()
+        } else {
+            events_buffer.bytes()
+        };
+        if let Err(err) = crate::fsutil::write(output, &bytes) {
+            status = files::report(&err);
         }
     }
     let controller = engine.controller();
-    say(format_args!(
-        "{ending}: {:.3} s simulated, {} motion{}, tool path {:.1} mm\n",
-        controller.time(),
-        controller.motions(),
-        if controller.motions() == 1 { "" } else { "s" },
-        controller.path_length()
-    ));
+    say(
+        to_stderr,
+        format_args!(
+            "{ending}: {:.3} s simulated, {} motion{}, tool path {:.1} mm\n",
+            controller.time(),
+            controller.motions(),
+            if controller.motions() == 1 { "" } else { "s" },
+            controller.path_length()
+        ),
+    );
     status
 }
 
-/// Writes to stdout, ignoring a closed stdout (`rpl run prog | head`): the program still runs to
-/// its end and the exit status still reports it, where `print!` would panic.
-fn say(text: std::fmt::Arguments) {
-    let _ = std::io::stdout().lock().write_fmt(text);
+/// Writes to stdout (stderr when an output goes to stdout), ignoring a closed stdout
+/// (`rpl run prog | head`): the program still runs to its end and the exit status still
+/// reports it, where `print!` would panic.
+fn say(to_stderr: bool, text: std::fmt::Arguments) {
+    if to_stderr {
+        let _ = std::io::stderr().lock().write_fmt(text);
+    } else {
+        let _ = std::io::stdout().lock().write_fmt(text);
+    }
 }
 
 /// The cell a program runs in without `--cell`: the sibling `NAME.cell.toml` of `NAME.rpl` when

@@ -1,7 +1,8 @@
 //! `rpl test [PATH...] [--bless] [--only NAME]`: golden-file regression tests of programs' traces
 //! (see [`crate::golden`]). Prints a line per test and a final `N passed, M failed`.
 //! Exit status 0 when every test passed (or was blessed), 1 on any failure, 2 for a bad
-//! path, `--only` naming no test, or no test found at all.
+//! path, `--only` naming no test, no test found at all, or golden files that could not be
+//! written (`--bless`: a test's two golden files are replaced together or not at all).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -54,7 +55,10 @@ pub fn run(args: Args) -> Status {
         .iter()
         .try_for_each(|result| write!(out, "{result}"))
         .and_then(|()| writeln!(out, "{}", summary.totals()));
-    if summary.failed() > 0 {
+    if summary.not_written() > 0 {
+        // A golden file that could not be written is an output error, not a failed test.
+        Status::BadInput
+    } else if summary.failed() > 0 {
         Status::Failed
     } else {
         Status::Success

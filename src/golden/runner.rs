@@ -8,7 +8,7 @@ use super::compare::{Trace, compare_events, compare_traces};
 use super::discover::{TestCase, discover};
 use super::sidecar::TestConfig;
 use crate::cell::{DEFAULT_CELL, load_cell};
-use crate::fsutil::write_atomic;
+use crate::fsutil::{InputFile, InputKind, OutputFile, check_outputs, read_text, write_together};
 use crate::interp::{BufferHost, EngineOptions, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 use crate::sim::{EventFile, SharedBuffer, TraceFile};
@@ -34,6 +34,9 @@ pub enum Outcome {
     Failed { report: String },
     /// Golden files written.
     Blessed { written: Vec<PathBuf> },
+    /// The golden files could not be written (refused before the run, or the write failed;
+    /// neither file was changed): the report, lines indented by two spaces.
+    NotWritten { report: String },
 }
 
 /// A test and how it ended.
@@ -61,9 +64,14 @@ impl Summary {
         self.count(|o| matches!(o, Outcome::Passed { .. } | Outcome::Blessed { .. }))
     }
 
-    /// Tests that failed.
+    /// Tests that failed (their golden files not written among them).
     pub fn failed(&self) -> usize {
-        self.count(|o| matches!(o, Outcome::Failed { .. }))
+        self.count(|o| matches!(o, Outcome::Failed { .. } | Outcome::NotWritten { .. }))
+    }
+
+    /// Tests whose golden files could not be written.
+    pub fn not_written(&self) -> usize {
+        self.count(|o| matches!(o, Outcome::NotWritten { .. }))
     }
 
     /// The final line: `N passed, M failed` (`N blessed` with `--bless`).
@@ -80,7 +88,9 @@ impl fmt::Display for TestResult {
             Outcome::Passed { samples, duration } => {
                 writeln!(f, "ok      {program} ({samples} samples, {duration:.3} s)")
             }
-            Outcome::Failed { report } => write!(f, "FAILED  {program}\n{report}"),
+            Outcome::Failed { report } | Outcome::NotWritten { report } => {
+                write!(f, "FAILED  {program}\n{report}")
+            }
             Outcome::Blessed { written } => {
                 let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
                 writeln!(f, "blessed {program}: wrote {}", names.join(", "))
@@ -124,9 +134,8 @@ pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String>
         load_cell(&cell_spec).map_err(|err| indent(&crate::diagnostic::render_plain(&err)))?;
     let joints = robot.dof();
     let name = case.program.display().to_string();
-    let source = std::fs::read(&case.program)
-        .map(|bytes| String::from_utf8_lossy(&bytes).into_owned())
-        .map_err(|err| format!("  cannot read {name}: {err}\n"))?;
+    let source = read_text(&case.program, "program", InputKind::Source)
+        .map_err(|err| indent(&crate::diagnostic::render_plain(&err)))?;
     let mut options = EngineOptions::default();
     if let Some(dt) = config.dt {
         options.controller.plan.dt = dt;
@@ -221,39 +230,69 @@ pub fn run_test(case: &TestCase, bless: bool) -> Outcome {
             ),
         };
     }
+    let golden = [
+        OutputFile::new("golden trace", &case.golden_trace),
+        OutputFile::new("golden events", &case.golden_events),
+    ];
+    // Before the run: a golden file that cannot be written, or that is one of the test's own
+    // files (through a link), stops the bless with both files as they were.
+    if bless && let Err(err) = check_outputs(&input_files(case, &config), &golden) {
+        return Outcome::NotWritten {
+            report: indent(&crate::diagnostic::render_plain(&err)),
+        };
+    }
     let recording = match record(case, &config) {
         Ok(recording) => recording,
         Err(report) => return Outcome::Failed { report },
     };
     if bless {
-        bless_files(case, &recording)
+        bless_files(case, &golden, &recording)
     } else {
         compare(case, &config, &recording)
     }
 }
 
-fn bless_files(case: &TestCase, recording: &Recording) -> Outcome {
-    let mut written = Vec::new();
-    let mut files = vec![(&case.golden_trace, &recording.trace)];
-    // Events golden only where the program has events or had a golden events file.
-    if !recording.events.is_empty() || case.golden_events.is_file() {
-        files.push((&case.golden_events, &recording.events));
-    }
-    for (path, text) in files {
-        if let Err(err) = write_atomic(path, text.as_bytes()) {
-            return Outcome::Failed {
-                report: format!("  cannot write {}: {err}\n", path.display()),
-            };
+/// The files a test reads: its program, sidecar, robot and cell files.
+fn input_files(case: &TestCase, config: &TestConfig) -> Vec<InputFile> {
+    let mut inputs = vec![InputFile::new("program", &case.program)];
+    let mut add = |role: &'static str, path: &Path| {
+        if path.is_file() {
+            inputs.push(InputFile::new(role, path));
         }
-        written.push(path.clone());
+    };
+    add("test sidecar", &case.sidecar);
+    add("robot file", &case.robot_file);
+    add("cell file", &case.cell_file);
+    if let Some(robot) = &config.robot {
+        add("robot file", Path::new(&relative_to_sidecar(case, robot)));
     }
-    Outcome::Blessed { written }
+    if let Some(cell) = &config.cell {
+        add("cell file", Path::new(&relative_to_sidecar(case, cell)));
+    }
+    inputs
+}
+
+/// Writes the golden trace and, where the program has events or had a golden events file, the
+/// golden events: both or neither.
+fn bless_files(case: &TestCase, golden: &[OutputFile; 2], recording: &Recording) -> Outcome {
+    let mut files = vec![(&golden[0], recording.trace.as_bytes())];
+    if !recording.events.is_empty() || case.golden_events.is_file() {
+        files.push((&golden[1], recording.events.as_bytes()));
+    }
+    match write_together(&files) {
+        Ok(()) => Outcome::Blessed {
+            written: files.iter().map(|(file, _)| file.path.clone()).collect(),
+        },
+        Err(err) => Outcome::NotWritten {
+            report: indent(&crate::diagnostic::render_plain(&err)),
+        },
+    }
 }
 
 fn compare(case: &TestCase, config: &TestConfig, recording: &Recording) -> Outcome {
     let golden_name = case.golden_trace.display().to_string();
-    let golden = std::fs::read_to_string(&case.golden_trace)
-        .map_err(|err| format!("  cannot read {golden_name}: {err}\n"))
+    let golden = read_text(&case.golden_trace, "golden trace", InputKind::Data)
+        .map_err(|err| indent(&crate::diagnostic::render_plain(&err)))
         .and_then(|text| Trace::parse(&text, &golden_name).map_err(|err| indent(&err.to_string())));
     let golden = match golden {
         Ok(golden) => golden,
@@ -270,7 +309,7 @@ fn compare(case: &TestCase, config: &TestConfig, recording: &Recording) -> Outco
     let comparison = compare_traces(&golden, &actual, config);
     let mut report = comparison.report();
     if case.golden_events.is_file() {
-        match std::fs::read_to_string(&case.golden_events) {
+        match read_text(&case.golden_events, "golden events", InputKind::Data) {
             Ok(expected) => {
                 if let Some(why) =
                     compare_events(&expected, &recording.events, config.event_tolerance())
@@ -279,12 +318,7 @@ fn compare(case: &TestCase, config: &TestConfig, recording: &Recording) -> Outco
                     report.push('\n');
                 }
             }
-            Err(err) => {
-                report.push_str(&format!(
-                    "  cannot read {}: {err}\n",
-                    case.golden_events.display()
-                ));
-            }
+            Err(err) => report.push_str(&indent(&crate::diagnostic::render_plain(&err))),
         }
     }
     if comparison.passed() && report.is_empty() {

@@ -38,10 +38,14 @@ pub struct TestConfig {
 impl TestConfig {
     /// Reads and checks a sidecar file.
     pub fn load(path: &Path) -> Result<TestConfig, GoldenError> {
-        let text = std::fs::read_to_string(path).map_err(|err| GoldenError::Read {
-            path: path.display().to_string(),
-            reason: err.to_string(),
-        })?;
+        let text = crate::fsutil::read_text(path, "test sidecar", crate::fsutil::InputKind::Source)
+            .map_err(|err| GoldenError::Read {
+                path: path.display().to_string(),
+                reason: match err {
+                    crate::fsutil::FileError::Unreadable { reason, .. } => reason,
+                    other => other.to_string(),
+                },
+            })?;
         let config: TestConfig = toml::from_str(&text).map_err(|err| GoldenError::Sidecar {
             path: path.display().to_string(),
             reason: err.message().to_string(),

@@ -89,17 +89,6 @@ pub enum MonitorError {
         help("ENABLE POWER, then try again (RETRY re-runs the statement)")
     )]
     PowerOff,
-    /// A file could not be read or written.
-    #[error("*Cannot {action} {path}*: {message}")]
-    #[diagnostic(code(rpl::monitor::file), help("check the path and its permissions"))]
-    File {
-        /// "read" or "write".
-        action: &'static str,
-        /// The file.
-        path: String,
-        /// The system's message.
-        message: String,
-    },
     /// A file or program entry with syntax errors (the errors are printed before this).
     #[error("*{what} not loaded*: {count} syntax error{plural}")]
     #[diagnostic(

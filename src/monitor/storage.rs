@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use crate::ast::{DataEntry, DataKind, DataSection, DataValue, Item, Module, Name, Span};
+use crate::fsutil::{InputKind, OutputFile, SOURCE_LIMIT, read_text};
 use crate::geometry::Pose;
 use crate::interp::Value;
 use crate::monitor::command::Command;
@@ -98,7 +99,8 @@ impl Session {
     }
 
     /// `STORE file [= prog, ...]`: all programs (or those named) and all variables, written
-    /// atomically.
+    /// through [`crate::fsutil::write`] (atomically for a regular file); `STORE -` lists the
+    /// module text.
     pub(crate) fn store(&mut self, args: &str, out: &mut Output) {
         let (file, names) = match args.split_once('=') {
             Some((file, names)) => (file.trim(), Some(names)),
@@ -124,26 +126,29 @@ impl Session {
             }
         };
         let text = self.module_text(&keys);
-        match crate::fsutil::write_atomic(Path::new(file), text.as_bytes()) {
-            Ok(()) => out.line(format!(
-                "Stored {} program{} and {} variable{} in {file}",
-                keys.len(),
-                if keys.len() == 1 { "" } else { "s" },
-                self.variable_names().len(),
-                if self.variable_names().len() == 1 {
-                    ""
-                } else {
-                    "s"
-                },
-            )),
-            Err(err) => self.error(
-                out,
-                &MonitorError::File {
-                    action: "write",
-                    path: file.to_string(),
-                    message: err.to_string(),
-                },
-            ),
+        let variables = self.variable_names().len();
+        let stored = format!(
+            "Stored {} program{} and {variables} variable{}",
+            keys.len(),
+            if keys.len() == 1 { "" } else { "s" },
+            if variables == 1 { "" } else { "s" },
+        );
+        // `STORE -` shows the module text instead (the monitor writes no terminal itself).
+        if file == "-" {
+            out.text.push_str(&text);
+            out.line(stored);
+            return;
+        }
+        match crate::fsutil::write(&OutputFile::new("module", file), text.as_bytes()) {
+            Ok(()) => {
+                out.line(format!("{stored} in {file}"));
+                if text.len() as u64 > SOURCE_LIMIT {
+                    out.line(format!(
+                        "Warning: {file} is larger than 16 MiB, the most LOAD reads back"
+                    ));
+                }
+            }
+            Err(err) => self.error(out, &err),
         }
     }
 
@@ -160,17 +165,10 @@ impl Session {
     /// Loads a module file (LOAD, and the files named on `rpl repl`'s command line).
     pub fn load_file(&mut self, path: &Path, out: &mut Output) -> bool {
         let name = path.display().to_string();
-        let source = match std::fs::read(path) {
-            Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
+        let source = match read_text(path, "module", InputKind::Source) {
+            Ok(source) => source,
             Err(err) => {
-                self.error(
-                    out,
-                    &MonitorError::File {
-                        action: "read",
-                        path: name,
-                        message: err.to_string(),
-                    },
-                );
+                self.error(out, &err);
                 return false;
             }
         };

@@ -66,10 +66,6 @@ pub enum PlotError {
     #[error("cannot draw the plot: {reason}")]
     #[diagnostic(code(rpl::plot::draw), help("check the picture size"))]
     Draw { reason: String },
-    /// Writing the picture failed.
-    #[error("cannot write {path}: {reason}")]
-    #[diagnostic(code(rpl::plot::write), help("check the output directory"))]
-    Write { path: String, reason: String },
 }
 
 /// Picture formats.
@@ -210,16 +206,13 @@ impl Plot {
         Ok(bytes)
     }
 
-    /// Writes the figure to `path` (atomically), in the format its extension names.
-    pub fn write(&self, path: &Path, size: (u32, u32)) -> Result<(), PlotError> {
-        let bytes = match Format::of_path(path)? {
-            Format::Svg => self.to_svg(size)?.into_bytes(),
-            Format::Png => self.to_png(size)?,
-        };
-        crate::fsutil::write_atomic(path, &bytes).map_err(|err| PlotError::Write {
-            path: path.display().to_string(),
-            reason: err.to_string(),
-        })
+    /// The figure's file bytes in `format` (the command line writes them through
+    /// [`crate::fsutil`]).
+    pub fn render(&self, format: Format, size: (u32, u32)) -> Result<Vec<u8>, PlotError> {
+        match format {
+            Format::Svg => Ok(self.to_svg(size)?.into_bytes()),
+            Format::Png => self.to_png(size),
+        }
     }
 }
 

@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use crate::fsutil::{FileError, InputKind};
+
 use super::Robot;
 use super::error::RobotFileError;
 use super::file::parse_robot;
@@ -60,6 +62,14 @@ fn builtins_help() -> String {
     )
 }
 
+/// The file a `--robot` argument names, or `None` for a built-in robot (a built-in name wins
+/// over a file of the same name, as in [`load_robot`]).
+pub fn robot_file(name_or_path: &str) -> Option<&Path> {
+    builtin_source(name_or_path)
+        .is_none()
+        .then(|| Path::new(name_or_path))
+}
+
 /// Resolves a `--robot` argument: a built-in robot's name, else the path of a robot file.
 pub fn load_robot(name_or_path: &str) -> Result<Robot, RobotFileError> {
     if let Some(text) = builtin_source(name_or_path) {
@@ -74,11 +84,17 @@ pub fn load_robot(name_or_path: &str) -> Result<Robot, RobotFileError> {
             help: builtins_help(),
         });
     }
-    let text = std::fs::read_to_string(path).map_err(|err| RobotFileError::Unreadable {
-        path: name_or_path.to_owned(),
-        reason: err.to_string(),
-        help: builtins_help(),
-    })?;
+    let text =
+        crate::fsutil::read_text(path, "robot file", InputKind::Source).map_err(
+            |err| match err {
+                FileError::Unreadable { reason, .. } => RobotFileError::Unreadable {
+                    path: name_or_path.to_owned(),
+                    reason,
+                    help: builtins_help(),
+                },
+                other => RobotFileError::File(other),
+            },
+        )?;
     parse_robot(&text, name_or_path)
 }
 

@@ -181,6 +181,11 @@ pub enum RobotFileError {
         help: String,
     },
 
+    /// The robot file is a directory, or larger than RPL reads (`rpl::file::*`).
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    File(crate::fsutil::FileError),
+
     /// Neither a built-in robot nor an existing file.
     #[error("unknown robot `{name}`")]
     #[diagnostic(code(rpl::robot::unknown_robot))]

@@ -21,7 +21,9 @@ mod builtin;
 mod error;
 mod file;
 
-pub use builtin::{DEFAULT_ROBOT, builtin_names, builtin_robot, builtin_source, load_robot};
+pub use builtin::{
+    DEFAULT_ROBOT, builtin_names, builtin_robot, builtin_source, load_robot, robot_file,
+};
 pub use error::{RobotFileError, RobotSource};
 pub use file::{
     DEFAULT_MAX_TOOL_SPEED, DEFAULT_PRISMATIC_MAX_ACCELERATION, DEFAULT_PRISMATIC_MAX_VELOCITY,
