@@ -49,6 +49,20 @@ impl Span {
     }
 }
 
+/// Byte offsets where the lines of `source` start (the first is 0). A line ends at `\n`, at
+/// `\r\n`, or at a `\r` alone (old Mac files), as the lexer and miette's excerpts count them.
+pub fn line_starts(source: &str) -> Vec<usize> {
+    let bytes = source.as_bytes();
+    let mut starts = vec![0];
+    for (index, &byte) in bytes.iter().enumerate() {
+        let ends_line = byte == b'\n' || (byte == b'\r' && bytes.get(index + 1) != Some(&b'\n'));
+        if ends_line {
+            starts.push(index + 1);
+        }
+    }
+    starts
+}
+
 impl From<std::ops::Range<usize>> for Span {
     fn from(range: std::ops::Range<usize>) -> Self {
         Span::new(range.start, range.end)

@@ -45,9 +45,7 @@ pub struct LineIndex<'a> {
 impl<'a> LineIndex<'a> {
     /// Indexes `source`.
     pub fn new(source: &'a str) -> Self {
-        let starts = std::iter::once(0)
-            .chain(source.match_indices('\n').map(|(index, _)| index + 1))
-            .collect();
+        let starts = crate::ast::line_starts(source);
         LineIndex { source, starts }
     }
 
@@ -96,18 +94,20 @@ pub fn run(args: Args) -> Status {
     let mut unreadable = false;
     let mut all = Vec::new();
     let color = std::io::stderr().is_terminal();
-    let external = super::check_static::external(&args.files);
-    for path in &args.files {
+    // Each file is read once (a FIFO can be read only once), capped, through the one input
+    // helper. V+ files may hold stray non-UTF-8 bytes; they become U+FFFD and are reported as
+    // invalid characters rather than refusing the file.
+    let sources: Vec<Option<String>> = args
+        .files
+        .iter()
+        .map(|path| super::files::read_module(path).ok())
+        .collect();
+    let external = super::check_static::external(sources.iter().flatten().map(String::as_str));
+    for (path, source) in args.files.iter().zip(sources) {
         let name = path.display().to_string();
-        let source = match std::fs::read(path) {
-            // V+ files may hold stray non-UTF-8 bytes; they become U+FFFD and are reported as
-            // invalid characters rather than refusing the file.
-            Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-            Err(err) => {
-                eprintln!("rpl check: cannot read {name}: {err}");
-                unreadable = true;
-                continue;
-            }
+        let Some(source) = source else {
+            unreadable = true;
+            continue;
         };
         let parse = parser::parse(&source);
         let checks = super::check_static::checks(&parse, &external);

@@ -3,8 +3,6 @@
 //! all the files on the command line known (a V+ user loads them together), and prints the
 //! diagnostics in the same forms as the syntax ones.
 
-use std::path::PathBuf;
-
 use serde_json::json;
 
 use super::check::LineIndex;
@@ -13,13 +11,10 @@ use crate::parser::Parse;
 
 /// What the files provide to each other: their programs and the globals they may assign.
 /// Unreadable files are skipped here (`rpl check` reports them).
-pub fn external(files: &[PathBuf]) -> External {
+pub fn external<'a>(sources: impl IntoIterator<Item = &'a str>) -> External {
     let mut external = External::default();
-    for path in files {
-        if let Ok(bytes) = std::fs::read(path) {
-            let source = String::from_utf8_lossy(&bytes);
-            external.add_module(&crate::parser::parse(&source).module);
-        }
+    for source in sources {
+        external.add_module(&crate::parser::parse(source).module);
     }
     external
 }

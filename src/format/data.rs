@@ -66,13 +66,12 @@ impl Printer<'_> {
     /// (comment-only lines among them are section comments, printed on their own).
     fn continuation_comments(&self, entry: &DataEntry, section_comments: &[usize]) -> Vec<&str> {
         let mut comments = Vec::new();
-        let mut offset = entry.span.start;
-        while let Some(newline) = self
+        let text = self
             .source
-            .get(offset..entry.span.end)
-            .and_then(|t| t.find('\n'))
-        {
-            offset += newline + 1;
+            .get(entry.span.start..entry.span.end)
+            .unwrap_or("");
+        for line in crate::ast::line_starts(text).into_iter().skip(1) {
+            let offset = entry.span.start + line;
             if let Some((start, text)) = self.comment_on_line_of(offset)
                 && !section_comments.contains(&start)
             {

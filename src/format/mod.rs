@@ -121,10 +121,11 @@ impl<'s> Printer<'s> {
     }
 }
 
-/// The offset of the start of the line holding `offset`.
+/// The offset of the start of the line holding `offset` (a line ends at LF, CR LF or a CR
+/// alone, as `ast::line_starts` counts them).
 fn line_start(source: &str, offset: usize) -> usize {
     source
         .get(..offset)
-        .and_then(|before| before.rfind('\n'))
+        .and_then(|before| before.rfind(['\n', '\r']))
         .map_or(0, |newline| newline + 1)
 }

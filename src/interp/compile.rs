@@ -17,9 +17,9 @@ pub struct LineIndex {
 impl LineIndex {
     /// The index of `source`.
     pub fn new(source: &str) -> Self {
-        let mut starts = vec![0];
-        starts.extend(source.match_indices('\n').map(|(i, _)| i + 1));
-        LineIndex { starts }
+        LineIndex {
+            starts: crate::ast::line_starts(source),
+        }
     }
 
     /// The 1-based line holding byte `offset`.

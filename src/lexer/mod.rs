@@ -166,6 +166,43 @@ mod tests {
         assert_eq!(kinds("\"\""), vec![Token::Str("\"\"")]);
     }
 
+    /// LF, CR LF and CR alone each end one line (the line starts of `ast::line_starts`); a
+    /// comment stops at a CR; a byte order mark is whitespace.
+    #[test]
+    fn every_kind_of_line_break_ends_one_line() {
+        let source = "\u{feff}A ; one\rB\r\nC\nD\r\rE";
+        assert_eq!(
+            kinds(source),
+            vec![
+                Token::Word(Word::Name("A")),
+                Token::Comment("; one"),
+                Token::Newline,
+                Token::Word(Word::Name("B")),
+                Token::Newline,
+                Token::Word(Word::Name("C")),
+                Token::Newline,
+                Token::Word(Word::Name("D")),
+                Token::Newline,
+                Token::Newline,
+                Token::Word(Word::Name("E")),
+            ]
+        );
+        let tokens = lex(source);
+        let starts: Vec<usize> = lines(source, &tokens).iter().map(|l| l.start).collect();
+        assert_eq!(starts, crate::ast::line_starts(source));
+        // Hand count: the BOM is 3 bytes, "A ; one" 7, then CR (line 2 at 11), "B" CR LF
+        // (line 3 at 14), "C" LF (16), "D" CR (18), CR (19).
+        assert_eq!(starts, [0, 11, 14, 16, 18, 19]);
+        assert_eq!(
+            kinds("\"ab\rc"),
+            vec![
+                Token::UnterminatedStr("\"ab"),
+                Token::Newline,
+                Token::Word(Word::Name("c"))
+            ]
+        );
+    }
+
     #[test]
     fn lines_split_at_newlines_and_keep_comments() {
         let source = "MOVE a ; go\n\n  ; only\nBREAK";

@@ -9,8 +9,9 @@ use super::Kw;
 /// One token. Words are classified into keywords ([`Word::Kw`]) and names by the lexer;
 /// characters that start no token become [`Token::Error`], so lexing never fails.
 #[derive(Logos, Debug, Clone, Copy, PartialEq)]
-// Form feed (12) and SUB (26) end programs and modules in V+ files: whitespace here.
-#[logos(skip r"[ \t\r\x0C\x1A]+")]
+// Form feed (12) and SUB (26) end programs and modules in V+ files: whitespace here. A
+// carriage return ends a line (below), alone as in old Mac files or before a line feed.
+#[logos(skip r"[ \t\x0C\x1A\u{FEFF}]+")]
 pub enum Token<'src> {
     /// A plain word: a keyword or a name (letters, digits, `.`, `_`; starts with a letter).
     #[regex(r"[A-Za-z][A-Za-z0-9._]*", |lex| classify(lex.slice()))]
@@ -37,7 +38,7 @@ pub enum Token<'src> {
     #[regex(r"\.[A-Za-z][A-Za-z0-9_]*", |lex| lex.slice())]
     Directive(&'src str),
     /// A `;` comment up to the end of the line.
-    #[regex(r";[^\n]*", |lex| lex.slice(), allow_greedy = true)]
+    #[regex(r";[^\r\n]*", |lex| lex.slice(), allow_greedy = true)]
     Comment(&'src str),
     /// `(`
     #[token("(")]
@@ -95,8 +96,11 @@ pub enum Token<'src> {
     /// `^`
     #[token("^")]
     Caret,
-    /// A line break.
+    /// A line break: `\n`, `\r\n`, or `\r` alone (the same line breaks as
+    /// [`crate::ast::line_starts`]).
     #[token("\n")]
+    #[token("\r\n")]
+    #[token("\r")]
     Newline,
     /// A character that starts no token (reported as a syntax error).
     Error,
@@ -118,7 +122,7 @@ fn scan_string<'src>(lex: &mut logos::Lexer<'src, Token<'src>>) -> &'src str {
     let mut index = 0;
     while index < rest.len() {
         match rest[index] {
-            b'\n' => break,
+            b'\n' | b'\r' => break,
             b'"' if rest.get(index + 1) == Some(&b'"') => index += 2,
             b'"' => {
                 index += 1;
