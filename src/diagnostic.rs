@@ -3,7 +3,12 @@
 //! Every layer reports errors as its own `thiserror` + `miette::Diagnostic` types with a stable
 //! code (`rpl::<layer>::<what>`); this module only turns them into text.
 
-use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme};
+use std::sync::Arc;
+
+use miette::{
+    Diagnostic, GraphicalReportHandler, GraphicalTheme, MietteError, MietteSpanContents,
+    SourceCode, SourceSpan, SpanContents,
+};
 
 /// Width of rendered diagnostics in tests and when the terminal width is unknown.
 pub const DEFAULT_WIDTH: usize = 80;
@@ -31,4 +36,169 @@ pub fn render(diagnostic: &dyn Diagnostic, color: bool, width: usize) -> String 
 /// Plain, fixed-width rendering used by snapshot tests and non-terminal output.
 pub fn render_plain(diagnostic: &dyn Diagnostic) -> String {
     render(diagnostic, false, DEFAULT_WIDTH)
+}
+
+/// The most diagnostics of one file rendered in full (`rpl check`, `rpl run`, `rpl test`,
+/// the monitor's LOAD); a line says how many more there are. Nobody reads thousands, and
+/// `rpl check --format json` lists them all.
+pub const MAX_RENDERED: usize = 100;
+
+/// A source text shared by many diagnostics, with its line starts, so that rendering one
+/// diagnostic reads only the lines around its span (miette's own excerpt scans the text from
+/// its start, which made rendering every error of a large file quadratic). The excerpts are
+/// those miette makes from the whole text, line numbers included.
+#[derive(Debug, Clone)]
+pub struct SourceText {
+    text: Arc<str>,
+    line_starts: Arc<[usize]>,
+}
+
+impl SourceText {
+    /// Indexes `text` (one pass).
+    pub fn new(text: &str) -> Self {
+        SourceText {
+            line_starts: crate::ast::line_starts(text).into(),
+            text: text.into(),
+        }
+    }
+
+    /// The text.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The 0-based line holding byte `offset`.
+    fn line_of(&self, offset: usize) -> usize {
+        self.line_starts.partition_point(|&start| start <= offset) - 1
+    }
+}
+
+impl SourceCode for SourceText {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let end = span.offset() + span.len();
+        if end > self.text.len() {
+            return Err(MietteError::OutOfBounds);
+        }
+        // The window: from one line before the first context line to one line after the
+        // last, so that miette's scan of it starts and stops where its scan of the whole text
+        // would.
+        let first = self
+            .line_of(span.offset())
+            .saturating_sub(context_lines_before + 1);
+        let last = self.line_of(end.saturating_sub(1).max(span.offset())) + context_lines_after + 2;
+        let start = self.line_starts[first];
+        let stop = self
+            .line_starts
+            .get(last + 1)
+            .copied()
+            .unwrap_or(self.text.len());
+        let window = &self.text.as_bytes()[start..stop];
+        let inner = SourceSpan::new((span.offset() - start).into(), span.len());
+        let contents = window.read_span(&inner, context_lines_before, context_lines_after)?;
+        Ok(Box::new(MietteSpanContents::new(
+            contents.data(),
+            SourceSpan::new(
+                (contents.span().offset() + start).into(),
+                contents.span().len(),
+            ),
+            contents.line() + first,
+            contents.column(),
+            contents.line_count() + first,
+        )))
+    }
+}
+
+/// Renders the syntax diagnostics of one file: the first [`MAX_RENDERED`] in full against one
+/// shared, line-indexed copy of the source (linear in the file's size and the number shown),
+/// then a line saying how many more there are.
+pub fn render_file_diagnostics(
+    name: &str,
+    source: &SourceText,
+    diagnostics: &[crate::parser::SyntaxError],
+    color: bool,
+) -> String {
+    let mut out = String::new();
+    for diagnostic in diagnostics.iter().take(MAX_RENDERED) {
+        out.push_str(&render(
+            &diagnostic.with_source_text(name, source),
+            color,
+            DEFAULT_WIDTH,
+        ));
+    }
+    if diagnostics.len() > MAX_RENDERED {
+        let more = diagnostics.len() - MAX_RENDERED;
+        let errors = diagnostics[MAX_RENDERED..]
+            .iter()
+            .filter(|d| d.is_error())
+            .count();
+        out.push_str(&format!(
+            "... and {more} more diagnostic{} in {name} ({errors} error{}); `rpl check --format json {name}` lists them all\n",
+            if more == 1 { "" } else { "s" },
+            if errors == 1 { "" } else { "s" },
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Every excerpt of the indexed source is miette's excerpt of the whole text: same bytes,
+    /// span, line, column and line count, over random texts with every kind of line break
+    /// and multi-byte characters, random spans and context sizes.
+    #[test]
+    fn excerpts_are_those_of_the_whole_text() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(22);
+        let pieces = [
+            "a", "bc", " ", "\n", "\r\n", "\r", "é", "\r\r\n", "\n\n", "x = 1",
+        ];
+        for _ in 0..crate::test_support::cases(3000) {
+            let mut text = String::new();
+            for _ in 0..rng.random_range(0..40) {
+                text.push_str(pieces[rng.random_range(0..pieces.len())]);
+            }
+            let boundaries: Vec<usize> = (0..=text.len())
+                .filter(|&i| text.is_char_boundary(i))
+                .collect();
+            let a = boundaries[rng.random_range(0..boundaries.len())];
+            let b = boundaries[rng.random_range(0..boundaries.len())];
+            let span = SourceSpan::new(a.min(b).into(), a.max(b) - a.min(b));
+            let (before, after) = (rng.random_range(0..4), rng.random_range(0..4));
+            let indexed = SourceText::new(&text);
+            let whole = text.as_str().read_span(&span, before, after);
+            let part = indexed.read_span(&span, before, after);
+            match (whole, part) {
+                (Ok(whole), Ok(part)) => {
+                    let got = (
+                        part.data(),
+                        *part.span(),
+                        part.line(),
+                        part.column(),
+                        part.line_count(),
+                    );
+                    let want = (
+                        whole.data(),
+                        *whole.span(),
+                        whole.line(),
+                        whole.column(),
+                        whole.line_count(),
+                    );
+                    assert_eq!(got, want, "{text:?} {span:?} {before} {after}");
+                }
+                (Err(_), Err(_)) => {}
+                (whole, part) => panic!(
+                    "{text:?} {span:?}: whole {:?}, indexed {:?}",
+                    whole.is_ok(),
+                    part.is_ok()
+                ),
+            }
+        }
+    }
 }

@@ -62,10 +62,6 @@ impl<'a> LineIndex<'a> {
     }
 }
 
-/// Most diagnostics rendered per file in human format (rendering re-reads the source for
-/// each one, and nobody reads thousands); the JSON format lists all of them.
-pub const MAX_RENDERED: usize = 100;
-
 /// The JSON form of one diagnostic.
 pub fn diagnostic_json(
     file: &str,
@@ -116,22 +112,16 @@ pub fn run(args: Args) -> Status {
         failed |= errors > 0;
         match args.format {
             Format::Human => {
-                for diagnostic in parse.diagnostics.iter().take(MAX_RENDERED) {
-                    eprint!(
-                        "{}",
-                        crate::diagnostic::render(
-                            &diagnostic.with_source(&name, &source),
-                            color,
-                            crate::diagnostic::DEFAULT_WIDTH
-                        )
-                    );
-                }
-                if parse.diagnostics.len() > MAX_RENDERED {
-                    eprintln!(
-                        "... and {} more diagnostics in {name} (all are listed with --format json)",
-                        parse.diagnostics.len() - MAX_RENDERED
-                    );
-                }
+                let text = crate::diagnostic::SourceText::new(&source);
+                eprint!(
+                    "{}",
+                    crate::diagnostic::render_file_diagnostics(
+                        &name,
+                        &text,
+                        &parse.diagnostics,
+                        color
+                    )
+                );
                 super::check_static::eprint(&name, &source, &checks, color);
                 if errors == 0 && warnings == 0 {
                     println!("{name}: ok");

@@ -145,15 +145,11 @@ pub fn run(args: Args) -> Status {
     let (mut engine, parse) = match load(&source, &name, robot, options) {
         Ok(loaded) => loaded,
         Err(parse) => {
-            for diagnostic in &parse.diagnostics {
-                eprint_diagnostic(&diagnostic.with_source(&name, &source));
-            }
+            eprint_file_diagnostics(&name, &source, &parse.diagnostics);
             return Status::BadInput;
         }
     };
-    for warning in &parse.diagnostics {
-        eprint_diagnostic(&warning.with_source(&name, &source));
-    }
+    eprint_file_diagnostics(&name, &source, &parse.diagnostics);
     engine.controller_mut().set_cell(cell);
     let servo = match args.servo {
         ServoArg::Ideal => ServoMode::Ideal,
@@ -252,6 +248,19 @@ pub fn run(args: Args) -> Status {
         ),
     );
     status
+}
+
+/// Prints a file's syntax diagnostics on stderr, the first hundred in full.
+fn eprint_file_diagnostics(name: &str, source: &str, diagnostics: &[crate::parser::SyntaxError]) {
+    if diagnostics.is_empty() {
+        return;
+    }
+    let source = crate::diagnostic::SourceText::new(source);
+    let color = std::io::stderr().is_terminal();
+    eprint!(
+        "{}",
+        crate::diagnostic::render_file_diagnostics(name, &source, diagnostics, color)
+    );
 }
 
 /// Writes to stdout (stderr when an output goes to stdout), ignoring a closed stdout

@@ -141,15 +141,10 @@ pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String>
         options.controller.plan.dt = dt;
     }
     let (mut engine, _) = load(&source, &name, robot, options).map_err(|parse| {
-        let rendered: Vec<String> = parse
-            .diagnostics
-            .iter()
-            .map(|d| crate::diagnostic::render_plain(&d.with_source(&name, &source)))
-            .collect();
-        indent(&format!(
-            "the program does not parse:\n{}",
-            rendered.join("")
-        ))
+        let text = crate::diagnostic::SourceText::new(&source);
+        let rendered =
+            crate::diagnostic::render_file_diagnostics(&name, &text, &parse.diagnostics, false);
+        indent(&format!("the program does not parse:\n{rendered}"))
     })?;
     engine.controller_mut().set_cell(cell);
     let trace = SharedBuffer::default();

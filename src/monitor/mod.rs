@@ -342,14 +342,16 @@ impl Session {
         }
         let parse = crate::parser::parse(source);
         let errors = parse.diagnostics.iter().filter(|d| d.is_error()).count();
-        for diagnostic in &parse.diagnostics {
-            let with = diagnostic.with_source(what, source);
-            if diagnostic.is_error() {
-                self.error(out, &with);
-            } else {
-                self.warning(out, &with);
-            }
-        }
+        // The first hundred in full, then a count, as `rpl check` does; every error counts.
+        let text = crate::diagnostic::SourceText::new(source);
+        out.text
+            .push_str(&crate::diagnostic::render_file_diagnostics(
+                what,
+                &text,
+                &parse.diagnostics,
+                self.color,
+            ));
+        out.errors += errors;
         if errors > 0 {
             // The syntax errors were counted above; this summary is not another error.
             out.errors -= 1;

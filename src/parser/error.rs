@@ -4,6 +4,8 @@ use std::fmt;
 
 use miette::{Diagnostic, LabeledSpan, NamedSource, Severity};
 
+use crate::diagnostic::SourceText;
+
 pub use super::codes::Code;
 use crate::ast::Span;
 
@@ -83,9 +85,15 @@ impl SyntaxError {
     /// This diagnostic together with its source text, ready to render with
     /// [`crate::diagnostic::render`].
     pub fn with_source(&self, name: &str, source: &str) -> WithSource {
+        self.with_source_text(name, &SourceText::new(source))
+    }
+
+    /// This diagnostic with a source shared by many (no copy of the text): see
+    /// [`crate::diagnostic::render_file_diagnostics`].
+    pub fn with_source_text(&self, name: &str, source: &SourceText) -> WithSource {
         WithSource {
             error: self.clone(),
-            code_source: NamedSource::new(name, source.to_string()),
+            code_source: NamedSource::new(name, source.clone()),
         }
     }
 }
@@ -123,7 +131,7 @@ impl Diagnostic for SyntaxError {
 #[error("{}", error.message)]
 pub struct WithSource {
     error: SyntaxError,
-    code_source: NamedSource<String>,
+    code_source: NamedSource<SourceText>,
 }
 
 impl Diagnostic for WithSource {
