@@ -15,6 +15,7 @@ pub mod interp;
 pub mod kinematics;
 pub mod lexer;
 pub mod monitor;
+pub mod numtext;
 pub mod parser;
 pub mod plot;
 pub mod rng;

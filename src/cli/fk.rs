@@ -2,6 +2,8 @@
 //! (spec section 6). Joint values are degrees (revolute) or millimetres (prismatic).
 
 use super::output::{parse_numbers, pose_json, pose_text};
+use crate::numtext::Num;
+
 use super::{Status, eprint_diagnostic};
 use crate::kinematics::forward;
 use crate::robot::{DEFAULT_ROBOT, load_robot};
@@ -48,10 +50,11 @@ pub fn run(args: Args) -> Status {
     for (i, (value, joint)) in q.iter().zip(&robot.joints).enumerate() {
         if !joint.within_limits(*value) {
             eprintln!(
-                "rpl fk: warning: joint {} value {value} is outside its limits [{}, {}]",
+                "rpl fk: warning: joint {} value {} is outside its limits [{}, {}]",
                 i + 1,
-                joint.limits[0],
-                joint.limits[1]
+                Num(*value),
+                Num(joint.limits[0]),
+                Num(joint.limits[1])
             );
         }
     }

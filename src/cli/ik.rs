@@ -39,17 +39,35 @@ pub struct Args {
     json: bool,
 }
 
-/// Parses `--config` flags (case-insensitive V+ keywords).
+/// Parses `--config` flags (case-insensitive V+ keywords). Two words for one choice that
+/// disagree (`lefty,righty`) contradict each other and are refused; the same word twice is
+/// fine.
 fn parse_config(text: &str) -> Result<ConfigRequest, String> {
-    let mut request = ConfigRequest::default();
+    fn set<T: Copy + PartialEq>(
+        slot: &mut Option<(T, String)>,
+        value: T,
+        word: &str,
+    ) -> Result<(), String> {
+        match slot {
+            Some((old, old_word)) if *old != value => Err(format!(
+                "`{old_word}` and `{word}` contradict each other: ask for one of them"
+            )),
+            _ => {
+                *slot = Some((value, word.to_string()));
+                Ok(())
+            }
+        }
+    }
+    let (mut shoulder, mut elbow, mut wrist) = (None, None, None);
     for item in text.split(',') {
-        match item.trim().to_ascii_lowercase().as_str() {
-            "lefty" => request.shoulder = Some(Shoulder::Lefty),
-            "righty" => request.shoulder = Some(Shoulder::Righty),
-            "above" => request.elbow = Some(Elbow::Above),
-            "below" => request.elbow = Some(Elbow::Below),
-            "flip" => request.wrist = Some(Wrist::Flip),
-            "noflip" => request.wrist = Some(Wrist::NoFlip),
+        let word = item.trim().to_ascii_lowercase();
+        match word.as_str() {
+            "lefty" => set(&mut shoulder, Shoulder::Lefty, &word)?,
+            "righty" => set(&mut shoulder, Shoulder::Righty, &word)?,
+            "above" => set(&mut elbow, Elbow::Above, &word)?,
+            "below" => set(&mut elbow, Elbow::Below, &word)?,
+            "flip" => set(&mut wrist, Wrist::Flip, &word)?,
+            "noflip" => set(&mut wrist, Wrist::NoFlip, &word)?,
             other => {
                 return Err(format!(
                     "`{other}` is not one of lefty, righty, above, below, flip, noflip"
@@ -57,7 +75,11 @@ fn parse_config(text: &str) -> Result<ConfigRequest, String> {
             }
         }
     }
-    Ok(request)
+    Ok(ConfigRequest {
+        shoulder: shoulder.map(|(value, _)| value),
+        elbow: elbow.map(|(value, _)| value),
+        wrist: wrist.map(|(value, _)| value),
+    })
 }
 
 /// The spec's JSON of an IK answer; `config` only for arms that have one.

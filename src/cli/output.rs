@@ -28,8 +28,12 @@ pub fn clean(v: f64) -> f64 {
     }
 }
 
-/// A value with `decimals` decimals, never printed as `-0.000`.
+/// A value with `decimals` decimals, never printed as `-0.000`; from 1e15 on in the shortest
+/// exponent form (`1.7e308`), where decimals say nothing.
 pub fn fixed(v: f64, decimals: usize) -> String {
+    if crate::numtext::is_huge(v) {
+        return crate::numtext::exponent(v);
+    }
     let text = format!("{:.*}", decimals, clean(v));
     // Values that round to zero but are not near-zero (-0.0004 with 3 decimals) keep their sign
     // in `format!`; drop it.

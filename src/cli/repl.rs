@@ -112,6 +112,10 @@ fn scripted(mut session: Session) -> Status {
             break;
         }
     }
+    // A script that ends inside `.PROGRAM` lost that program: an error.
+    let out = session.end_of_input();
+    errors += out.errors;
+    let _ = stdout.write_all(out.text.as_bytes());
     let _ = stdout.flush();
     if errors > 0 {
         Status::Failed

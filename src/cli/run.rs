@@ -24,7 +24,8 @@ fn trace_worker_wanted(cpus: Option<std::num::NonZeroUsize>) -> bool {
     cpus.is_none_or(|n| n.get() >= 2)
 }
 
-/// Steps a run may take before it is stopped as runaway (`rpl::runtime::step_budget`).
+/// Steps a run may take before it is stopped as runaway (`rpl::runtime::step_budget`), unless
+/// `--max-steps` says otherwise.
 pub const STEP_BUDGET: u64 = 50_000_000;
 
 #[derive(Debug, clap::Args)]
@@ -56,6 +57,10 @@ pub struct Args {
     /// robot file; the trace gains the measured joints m1..mn and the errors e1..en)
     #[arg(long, value_enum, default_value_t = ServoArg::Ideal)]
     pub servo: ServoArg,
+    /// Steps the run may take before it is stopped as runaway (`rpl::runtime::step_budget`):
+    /// an endless loop, or a WAIT that never ends
+    #[arg(long, value_name = "N", default_value_t = STEP_BUDGET, value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: u64,
 }
 
 /// `--servo`.
@@ -195,7 +200,7 @@ pub fn run(args: Args) -> Status {
     }
     let mut host = Terminal { to_stderr };
     let outcome = loop {
-        match engine.run_to_end(&mut host, STEP_BUDGET) {
+        match engine.run_to_end(&mut host, args.max_steps) {
             RunOutcome::Paused { line } => {
                 // `rpl run` has no monitor to PROCEED from: say so and go on.
                 eprintln!(
@@ -240,11 +245,11 @@ pub fn run(args: Args) -> Status {
     say(
         to_stderr,
         format_args!(
-            "{ending}: {:.3} s simulated, {} motion{}, tool path {:.1} mm\n",
-            controller.time(),
+            "{ending}: {} s simulated, {} motion{}, tool path {} mm\n",
+            crate::numtext::Fixed(controller.time(), 3),
             controller.motions(),
             if controller.motions() == 1 { "" } else { "s" },
-            controller.path_length()
+            crate::numtext::Fixed(controller.path_length(), 1)
         ),
     );
     status

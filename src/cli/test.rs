@@ -20,6 +20,10 @@ pub struct Args {
     /// Only the test of this name (a program file's stem); repeatable
     #[arg(long, value_name = "NAME")]
     pub only: Vec<String>,
+    /// Steps a test's run may take before it is stopped as runaway (`rpl::runtime::step_budget`),
+    /// for tests whose sidecar gives no `max_steps`
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
 }
 
 pub fn run(args: Args) -> Status {
@@ -31,6 +35,7 @@ pub fn run(args: Args) -> Status {
     let options = RunOptions {
         bless: args.bless,
         only: args.only,
+        max_steps: args.max_steps,
     };
     let summary = match run_tests(&paths, &options) {
         Ok(summary) => summary,

@@ -4,6 +4,17 @@ use std::fmt::Write as _;
 
 use super::GoldenError;
 use super::sidecar::TestConfig;
+use crate::numtext::{Fixed, Num};
+
+/// A line as quoted in a message: at most 60 characters (a trace row can be long).
+fn excerpt(line: &str) -> String {
+    let mut chars = line.chars();
+    let mut text: String = chars.by_ref().take(60).collect();
+    if chars.next().is_some() {
+        text.push('…');
+    }
+    text
+}
 
 /// Slack for the last printed digit: the files hold 6 decimals, so two values equal within a
 /// tolerance may print a rounding step further apart.
@@ -33,7 +44,7 @@ impl Trace {
         if columns.first().map(String::as_str) != Some("t") {
             return Err(GoldenError::Trace {
                 path: name.to_string(),
-                reason: format!("the first column must be `t`, found {header:?}"),
+                reason: format!("the first column must be `t`, found `{}`", excerpt(header)),
             });
         }
         let mut rows = Vec::new();
@@ -48,9 +59,10 @@ impl Trace {
                     return Err(GoldenError::Trace {
                         path: name.to_string(),
                         reason: format!(
-                            "row {} is not {} numbers: {line:?}",
+                            "row {} is not {} numbers: `{}`",
                             index + 2,
-                            columns.len()
+                            columns.len(),
+                            excerpt(line)
                         ),
                     });
                 }
@@ -135,15 +147,27 @@ impl TraceComparison {
         if let Some(d) = &self.first_divergence {
             let _ = writeln!(
                 out,
-                "  first divergence at t = {:.6} s (sample {}), column {}: expected {:.6}, actual {:.6} (tolerance {})",
-                d.time, d.sample, d.column, d.expected, d.actual, d.tolerance
+                "  first divergence at t = {} s (sample {}), column {}: expected {}, actual {} (tolerance {})",
+                Fixed(d.time, 6),
+                d.sample,
+                d.column,
+                Fixed(d.expected, 6),
+                Fixed(d.actual, 6),
+                Num(d.tolerance)
             );
         }
         if !self.joints.is_empty() && !self.passed() {
             let parts: Vec<String> = self
                 .joints
                 .iter()
-                .map(|d| format!("{} {:.6} (t = {:.3})", d.column, d.max, d.time))
+                .map(|d| {
+                    format!(
+                        "{} {} (t = {})",
+                        d.column,
+                        Fixed(d.max, 6),
+                        Fixed(d.time, 3)
+                    )
+                })
                 .collect();
             let _ = writeln!(out, "  largest deviation per joint: {}", parts.join(", "));
         }
@@ -151,8 +175,11 @@ impl TraceComparison {
         if self.samples.0 != self.samples.1 || (expected - actual).abs() > PRINT_SLACK {
             let _ = writeln!(
                 out,
-                "  duration changed: {expected:.6} s -> {actual:.6} s ({:+.6} s); samples {} -> {}",
-                actual - expected,
+                "  duration changed: {} s -> {} s ({}{} s); samples {} -> {}",
+                Fixed(expected, 6),
+                Fixed(actual, 6),
+                if actual >= expected { "+" } else { "" },
+                Fixed(actual - expected, 6),
                 self.samples.0,
                 self.samples.1
             );

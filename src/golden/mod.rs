@@ -18,7 +18,8 @@ pub use compare::{
 };
 pub use discover::{TestCase, discover};
 pub use runner::{
-    Outcome, Recording, RunOptions, Summary, TestResult, record, run_test, run_tests,
+    Outcome, Recording, RunOptions, STEP_BUDGET, Summary, TestResult, record, run_test,
+    run_test_with, run_tests,
 };
 pub use sidecar::{DEFAULT_TOLERANCE, TestConfig};
 

@@ -13,8 +13,9 @@ use crate::interp::{BufferHost, EngineOptions, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 use crate::sim::{EventFile, SharedBuffer, TraceFile};
 
-/// Steps a test run may take before it is stopped as runaway (as `rpl run`).
-const STEP_BUDGET: u64 = 50_000_000;
+/// Steps a test run may take before it is stopped as runaway, unless the sidecar's
+/// `max_steps` or `rpl test --max-steps` says otherwise (as `rpl run`).
+pub const STEP_BUDGET: u64 = 50_000_000;
 
 /// What `rpl test` does.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -23,6 +24,8 @@ pub struct RunOptions {
     pub bless: bool,
     /// Only the tests of these names (all when empty).
     pub only: Vec<String>,
+    /// The step budget of a test whose sidecar gives none (default [`STEP_BUDGET`]).
+    pub max_steps: Option<u64>,
 }
 
 /// How one test ended.
@@ -160,7 +163,7 @@ pub fn record(case: &TestCase, config: &TestConfig) -> Result<Recording, String>
         .map_err(|err| indent(&crate::diagnostic::render_plain(&err)))?;
     let mut host = BufferHost::with_inputs(config.inputs.iter().cloned());
     let outcome = loop {
-        match engine.run_to_end(&mut host, STEP_BUDGET) {
+        match engine.run_to_end(&mut host, config.max_steps.unwrap_or(STEP_BUDGET)) {
             // No monitor to PROCEED from: go on, as `rpl run` does.
             RunOutcome::Paused { .. } => engine.resume(),
             other => break other,
@@ -205,7 +208,19 @@ fn indent(text: &str) -> String {
 
 /// Runs (or, with `bless`, blesses) one test.
 pub fn run_test(case: &TestCase, bless: bool) -> Outcome {
-    let config = if case.sidecar.is_file() {
+    run_test_with(
+        case,
+        &RunOptions {
+            bless,
+            ..RunOptions::default()
+        },
+    )
+}
+
+/// Runs (or blesses) one test with `options` (its `only` is not looked at).
+pub fn run_test_with(case: &TestCase, options: &RunOptions) -> Outcome {
+    let bless = options.bless;
+    let mut config = if case.sidecar.is_file() {
         match TestConfig::load(&case.sidecar) {
             Ok(config) => config,
             Err(err) => {
@@ -217,6 +232,8 @@ pub fn run_test(case: &TestCase, bless: bool) -> Outcome {
     } else {
         TestConfig::default()
     };
+    // The sidecar's budget is the test's own; the flag's is the default of the others.
+    config.max_steps = config.max_steps.or(options.max_steps);
     if !bless && !case.golden_trace.is_file() {
         return Outcome::Failed {
             report: format!(
@@ -346,7 +363,7 @@ pub fn run_tests(paths: &[PathBuf], options: &RunOptions) -> Result<Summary, Gol
     let results = cases
         .into_iter()
         .map(|case| {
-            let outcome = run_test(&case, options.bless);
+            let outcome = run_test_with(&case, options);
             TestResult { case, outcome }
         })
         .collect();

@@ -21,6 +21,9 @@ pub struct TestConfig {
     /// Per-column tolerances, by trace header name (`j1`, `x`, `t`, `hand`, ...).
     #[serde(default)]
     pub tolerances: BTreeMap<String, f64>,
+    /// Steps the run may take before it is stopped as runaway (`rpl::runtime::step_budget`);
+    /// default `rpl test --max-steps`, else 50,000,000.
+    pub max_steps: Option<u64>,
     /// The program of the module to run (default: the first in the file).
     pub program: Option<String>,
     /// Answers to the program's PROMPTs, in order.
@@ -68,6 +71,11 @@ impl TestConfig {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(bad(format!("{name} = {value} must be a number >= 0")));
             }
+        }
+        if self.max_steps == Some(0) {
+            return Err(bad(
+                "max_steps = 0: a run needs at least one step".to_string()
+            ));
         }
         if let Some(dt) = self.dt
             && !(dt.is_finite() && dt > 0.0 && dt <= 1.0)

@@ -18,7 +18,9 @@ use crate::geometry::Pose;
 use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op, compile};
 use crate::interp::functions::SplitMix64;
 use crate::interp::host::Host;
-use crate::interp::runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
+use crate::interp::runtime_error::{
+    CallSite, IMMEDIATE_BUDGET_HELP, RuntimeError, RuntimeErrorKind, STEP_BUDGET_HELP,
+};
 use crate::interp::scope::{Binding, Var, VarRef, VarTable, new_var};
 use crate::interp::value::Value;
 use crate::robot::Robot;
@@ -445,8 +447,11 @@ impl Engine {
         let limit = self.steps.saturating_add(budget);
         loop {
             if self.steps >= limit {
-                let err =
-                    RuntimeError::new(RuntimeErrorKind::StepBudget { budget }, self.here_span());
+                let kind = RuntimeErrorKind::StepBudget {
+                    budget,
+                    help: STEP_BUDGET_HELP,
+                };
+                let err = RuntimeError::new(kind, self.here_span());
                 return RunOutcome::Error(Box::new(self.fail(err)));
             }
             match self.step(host) {
@@ -595,7 +600,10 @@ impl Engine {
             if steps_left == 0 {
                 let budget = IMMEDIATE_STEP_BUDGET;
                 result = Err(self.locate(RuntimeError::new(
-                    RuntimeErrorKind::StepBudget { budget },
+                    RuntimeErrorKind::StepBudget {
+                        budget,
+                        help: IMMEDIATE_BUDGET_HELP,
+                    },
                     stmt.span,
                 )));
                 self.abort_motion_now();

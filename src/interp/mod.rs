@@ -30,4 +30,6 @@ pub mod scope;
 pub use engine::{Engine, EngineOptions, Finish, RunOutcome, StepOutcome};
 pub use host::{BufferHost, Host};
 pub use load::load;
-pub use runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
+pub use runtime_error::{
+    CallSite, IMMEDIATE_BUDGET_HELP, RuntimeError, RuntimeErrorKind, STEP_BUDGET_HELP,
+};

@@ -9,7 +9,14 @@ use thiserror::Error;
 
 use crate::ast::Span;
 use crate::interp::error::ValueError;
+use crate::numtext::Fixed;
 use crate::sim::MotionError;
+
+/// The help of a run's `rpl::runtime::step_budget`: the flags that raise the budget.
+pub const STEP_BUDGET_HELP: &str = "check loops and WAIT conditions that can never end; if the program is just long, raise the budget: `rpl run --max-steps N`, `rpl test --max-steps N` or `max_steps = N` in the test's sidecar";
+
+/// The help of `rpl::runtime::step_budget` for a statement typed at the monitor's prompt.
+pub const IMMEDIATE_BUDGET_HELP: &str = "a statement typed at the prompt may take 2,000,000 steps; put long work in a program and EXECUTE it (a program stopped by its budget goes on with PROCEED)";
 
 /// What went wrong at run time. Codes are stable: `rpl::runtime::...` for the interpreter's
 /// own errors and the value layer's, `rpl::motion::...` for the planner's.
@@ -112,15 +119,13 @@ pub enum RuntimeErrorKind {
     /// The step budget of the run is used up (a loop that does not end, or WAIT on a
     /// condition that never comes true).
     #[error("step budget of {budget} steps used up")]
-    #[diagnostic(
-        code(rpl::runtime::step_budget),
-        help(
-            "check loops and WAIT conditions that can never end; raise the budget if the program is just long"
-        )
-    )]
+    #[diagnostic(code(rpl::runtime::step_budget))]
     StepBudget {
         /// The budget.
         budget: u64,
+        /// How to raise it where the budget came from ([`STEP_BUDGET_HELP`] for a run).
+        #[help]
+        help: &'static str,
     },
 
     /// SIGNAL on an input, or on a number that is no signal.
@@ -139,7 +144,11 @@ pub enum RuntimeErrorKind {
     },
 
     /// GRASP closed the jaws below the minimum: nothing was caught, and no label was given.
-    #[error("GRASP caught nothing: the jaws closed to {opening:.1} mm, less than {minimum:.1} mm")]
+    #[error(
+        "GRASP caught nothing: the jaws closed to {} mm, less than {} mm",
+        Fixed(*opening, 1),
+        Fixed(*minimum, 1)
+    )]
     #[diagnostic(
         code(rpl::runtime::grasp_failed),
         help("give GRASP a step label to go to when nothing is caught")
@@ -153,7 +162,7 @@ pub enum RuntimeErrorKind {
 
     /// The gripper, or the part it holds, went deeper into an object than the collision depth
     /// (`cell::world::COLLISION_DEPTH`, 3 mm).
-    #[error("collision with {object}: {depth:.1} mm deep")]
+    #[error("collision with {object}: {} mm deep", Fixed(*depth, 1))]
     #[diagnostic(
         code(rpl::runtime::collision),
         help(

@@ -188,9 +188,9 @@ impl From<Pose> for Value {
 
 /// Text of a value as `TYPE` and the REPL show it.
 ///
-/// A real prints as an integer when it is one (up to 1e15), else in fixed notation with up to
-/// 6 decimals and trailing zeros dropped (`0.333333`, `2.5`); a value that rounds to zero prints
-/// `0`, never `-0`. A transformation prints its V+ components `x y z yaw pitch roll`, a precision
+/// A real prints as an integer when it is one (below 1e15), else in fixed notation with up to
+/// 6 decimals and trailing zeros dropped (`0.333333`, `2.5`); from 1e15 on in the shortest
+/// exponent form (`1.7e308`); a value that rounds to zero prints `0`, never `-0`. A transformation prints its V+ components `x y z yaw pitch roll`, a precision
 /// point its joints, each as a real and separated by one space.
 impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -219,7 +219,11 @@ pub fn format_real(x: f64) -> String {
             "-inf".to_string()
         };
     }
-    let text = if x == x.trunc() && x.abs() < 1e15 {
+    if crate::numtext::is_huge(x) {
+        // 1.7e308, not its 309 digits (every f64 this large is a whole number).
+        return crate::numtext::exponent(x);
+    }
+    let text = if x == x.trunc() {
         format!("{x:.0}")
     } else {
         let fixed = format!("{x:.6}");

@@ -5,11 +5,13 @@
 use miette::Diagnostic;
 use thiserror::Error;
 
+use crate::numtext::Fixed;
+
 /// Why an inverse-kinematics request has no answer.
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
 pub enum IkError {
     /// The target lies beyond the arm's reach.
-    #[error("target out of reach: too far by {excess_mm:.3} mm")]
+    #[error("target out of reach: too far by {} mm", Fixed(*excess_mm, 3))]
     #[diagnostic(
         code(rpl::kinematics::out_of_reach),
         help(
@@ -23,7 +25,7 @@ pub enum IkError {
 
     /// The target lies inside the region the arm cannot fold into (too close to the base or
     /// to the shoulder axis).
-    #[error("target out of reach: too close by {deficit_mm:.3} mm")]
+    #[error("target out of reach: too close by {} mm", Fixed(*deficit_mm, 3))]
     #[diagnostic(
         code(rpl::kinematics::too_close),
         help(
@@ -37,7 +39,7 @@ pub enum IkError {
 
     /// The target orientation cannot be taken by an arm with fewer than six degrees of freedom
     /// (a SCARA or planar arm can only turn about its vertical axis, a 5-DoF arm has no free roll).
-    #[error("orientation not reachable by this arm: off by {error_deg:.3} deg")]
+    #[error("orientation not reachable by this arm: off by {} deg", Fixed(*error_deg, 3))]
     #[diagnostic(
         code(rpl::kinematics::orientation_unreachable),
         help(
@@ -52,8 +54,11 @@ pub enum IkError {
     /// Every solution needs a joint outside its range. Reports the candidate that is closest to
     /// being feasible, and its worst joint.
     #[error(
-        "joint {joint} out of range by {excess_deg:.3}: needs {value:.3}, range [{min:.3}, {max:.3}]",
-        excess_deg = joint_excess(*value, *min, *max)
+        "joint {joint} out of range by {excess}: needs {needs}, range [{low}, {high}]",
+        excess = Fixed(joint_excess(*value, *min, *max), 3),
+        needs = Fixed(*value, 3),
+        low = Fixed(*min, 3),
+        high = Fixed(*max, 3)
     )]
     #[diagnostic(
         code(rpl::kinematics::joint_limit),
@@ -86,7 +91,9 @@ pub enum IkError {
     /// The numerical solver did not reach the target.
     #[error(
         "inverse kinematics did not converge after {iterations} iterations \
-         (position error {position_error_mm:.3} mm, rotation error {rotation_error_deg:.3} deg)"
+         (position error {} mm, rotation error {} deg)",
+        Fixed(*position_error_mm, 3),
+        Fixed(*rotation_error_deg, 3)
     )]
     #[diagnostic(
         code(rpl::kinematics::not_converged),

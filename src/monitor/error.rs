@@ -89,6 +89,17 @@ pub enum MonitorError {
         help("ENABLE POWER, then try again (RETRY re-runs the statement)")
     )]
     PowerOff,
+    /// The input ended while a program was being entered (`.PROGRAM` without `.END`): the
+    /// program was not defined.
+    #[error("*Program {name} not defined*: the input ended before its `.END`")]
+    #[diagnostic(
+        code(rpl::monitor::unfinished_program),
+        help("end the program with a `.END` line; nothing was changed")
+    )]
+    UnfinishedProgram {
+        /// The program's name, as typed.
+        name: String,
+    },
     /// A file or program entry with syntax errors (the errors are printed before this).
     #[error("*{what} not loaded*: {count} syntax error{plural}")]
     #[diagnostic(

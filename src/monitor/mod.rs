@@ -204,6 +204,25 @@ impl Session {
         names
     }
 
+    /// The end of the input (a script's last line read): a program still being entered
+    /// after `.PROGRAM` is dropped with `rpl::monitor::unfinished_program`.
+    pub fn end_of_input(&mut self) -> Output {
+        let mut out = Output::default();
+        if let Some(lines) = self.entry.take() {
+            let header = lines.first().map(String::as_str).unwrap_or("");
+            let name = header
+                .trim()
+                .get(8..)
+                .unwrap_or("")
+                .split(|c: char| c == '(' || c == ';' || c.is_whitespace())
+                .find(|word| !word.is_empty())
+                .unwrap_or("")
+                .to_string();
+            self.error(&mut out, &MonitorError::UnfinishedProgram { name });
+        }
+        out
+    }
+
     /// Handles one line typed at the prompt.
     pub fn handle_line(&mut self, line: &str) -> Output {
         let mut out = Output::default();

@@ -42,7 +42,7 @@ pub enum OutputError {
     },
 
     /// A number to write is NaN or infinite, which the formats cannot hold.
-    #[error("{what}: {field} is not a finite number ({value})")]
+    #[error("{what}: {field} is not a finite number ({})", crate::numtext::Num(*value))]
     #[diagnostic(
         code(rpl::sim::not_finite),
         help("this is a bug in the simulation; please report it with the program")

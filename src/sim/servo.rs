@@ -76,7 +76,9 @@ pub const SETTLE_TIMEOUT: f64 = 2.0;
 pub enum ServoError {
     /// The sampled loop of a joint diverges at this control period.
     #[error(
-        "the servo of joint {joint} is unstable at a control period of {dt} s (spectral radius {radius:.4})"
+        "the servo of joint {joint} is unstable at a control period of {} s (spectral radius {})",
+        crate::numtext::Num(*dt),
+        crate::numtext::Fixed(*radius, 4)
     )]
     #[diagnostic(
         code(rpl::sim::servo_unstable),
@@ -95,7 +97,9 @@ pub enum ServoError {
 
     /// A motion's tracking error did not settle within the tolerance in time.
     #[error(
-        "joint {joint} did not settle within {tolerance} of its target in {timeout} s (error {error:.6})"
+        "joint {joint} did not settle within {} of its target in {timeout} s (error {})",
+        crate::numtext::Num(*tolerance),
+        crate::numtext::Fixed(*error, 6)
     )]
     #[diagnostic(
         code(rpl::sim::servo_not_settled),

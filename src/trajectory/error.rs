@@ -4,6 +4,8 @@
 use miette::Diagnostic;
 use thiserror::Error;
 
+use crate::numtext::{Fixed, Num};
+
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
 #[non_exhaustive]
 pub enum PlanError {
@@ -20,7 +22,12 @@ pub enum PlanError {
     },
 
     /// A target (start, via or final) outside a joint's range.
-    #[error("joint {joint} target {value:.3} is outside its limits [{min}, {max}]")]
+    #[error(
+        "joint {joint} target {} is outside its limits [{}, {}]",
+        Fixed(*value, 3),
+        Num(*min),
+        Num(*max)
+    )]
     #[diagnostic(
         code(rpl::motion::joint_limit),
         help("choose a target inside the joint's range")
@@ -34,8 +41,11 @@ pub enum PlanError {
 
     /// A sample of a Cartesian path needs a joint outside its range.
     #[error(
-        "at {:.1}% of the path joint {joint} would reach {value:.3}, outside its limits [{min}, {max}]",
-        fraction * 100.0
+        "at {:.1}% of the path joint {joint} would reach {}, outside its limits [{}, {}]",
+        fraction * 100.0,
+        Fixed(*value, 3),
+        Num(*min),
+        Num(*max)
     )]
     #[diagnostic(
         code(rpl::motion::path_joint_limit),
@@ -104,7 +114,7 @@ pub enum PlanError {
     CollinearArc { what: &'static str },
 
     /// A speed or acceleration setting that is zero, negative or not a number.
-    #[error("{setting} must be a positive number, got {value}")]
+    #[error("{setting} must be a positive number, got {}", Num(*value))]
     #[diagnostic(
         code(rpl::motion::bad_setting),
         help(
@@ -114,7 +124,7 @@ pub enum PlanError {
     BadSetting { setting: &'static str, value: f64 },
 
     /// A joint value that is not a number (NaN or infinite).
-    #[error("{what} is not a number ({value})")]
+    #[error("{what} is not a number ({})", Num(*value))]
     #[diagnostic(
         code(rpl::motion::not_finite),
         help("joint values must be finite numbers of degrees or millimetres")
@@ -122,7 +132,7 @@ pub enum PlanError {
     NotFinite { what: &'static str, value: f64 },
 
     /// A joint's velocity or acceleration limit is zero or missing, so no motion can move it.
-    #[error("joint {joint} has no usable {which} limit ({value})")]
+    #[error("joint {joint} has no usable {which} limit ({})", Num(*value))]
     #[diagnostic(
         code(rpl::motion::no_limit),
         help("set max_velocity and max_acceleration for every joint in the robot file")

@@ -94,7 +94,7 @@ pub fn parse_format_spec(text: &str, argument: usize) -> Result<FormatSpec, Valu
         ValueError::bad_argument(
             "$ENCODE",
             argument,
-            format!("format {text:?} {why}"),
+            format!("format `{text}` {why}"),
             "formats are /D, /Fw.d, /Ew.d, /Gw.d, /Iw, /Hw, /Ow, /Xn, /Cn, /S, /Bn",
         )
     };
