@@ -73,7 +73,7 @@ fn robot_and_cell_files_with_a_byte_order_mark_load() {
     let robot_text = fs::read_to_string(root.join("robots/puma560.toml")).unwrap();
     fs::write(&robot, format!("{BOM}{robot_text}")).unwrap();
     let cell = dir.join("c.cell.toml");
-    let cell_text = fs::read_to_string(root.join("cells/tower.toml")).unwrap();
+    let cell_text = fs::read_to_string(root.join("programs/tower.cell.toml")).unwrap();
     fs::write(&cell, format!("{BOM}{cell_text}")).unwrap();
     let program = dir.join("p.rpl");
     fs::write(&program, ".PROGRAM p()\n    TYPE \"ok\"\n.END\n").unwrap();
