@@ -407,3 +407,35 @@ fn bless_writes_both_golden_files_or_neither() {
     let report = format!("{}{}", stdout(&out), stderr(&out));
     assert!(report.contains("rpl::file::directory"), "{report}");
 }
+
+#[test]
+fn dev_stdout_is_standard_output() {
+    let dir = scratch("dev-stdout");
+    let program = program_in(&dir);
+    let out = rpl(&["run", s(&program), "--trace", "/dev/stdout"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout(&out).starts_with("t,j1,"), "{}", stdout(&out));
+    assert!(stderr(&out).contains("finished:"), "{}", stderr(&out));
+}
+
+/// `--trace /dev/stderr 2> log`: the trace goes into the log the shell opened (appended after
+/// what the run wrote there), which stays the same file.
+#[test]
+fn a_file_behind_dev_stderr_is_written_through_not_replaced() {
+    let dir = scratch("dev-stderr");
+    let program = program_in(&dir);
+    let log = dir.join("log.txt");
+    let file = fs::File::create(&log).unwrap();
+    let inode = file.metadata().unwrap().ino();
+    let status = Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(["run", s(&program), "--events", "/dev/stderr"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(file)
+        .status()
+        .unwrap();
+    assert_eq!(status.code(), Some(0));
+    assert_eq!(fs::metadata(&log).unwrap().ino(), inode);
+    let text = fs::read_to_string(&log).unwrap();
+    assert!(text.contains("\"kind\":\"type\""), "{text}");
+}

@@ -42,9 +42,13 @@ impl OutputFile {
         }
     }
 
-    /// True when this output is standard output.
+    /// True when this output is standard output: `-`, or a name of the process's standard
+    /// output (`/dev/stdout`, `/dev/fd/1`, `/proc/self/fd/1`), where the command allows it.
     pub fn is_stdout(&self) -> bool {
-        self.stdout_allowed && self.path.as_os_str() == "-"
+        self.stdout_allowed
+            && ["-", "/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"]
+                .iter()
+                .any(|name| self.path.as_os_str() == *name)
     }
 
     pub(crate) fn shown(&self) -> String {
@@ -95,6 +99,12 @@ pub fn resolve(output: &OutputFile) -> Result<Destination, FileError> {
     }
     let path = &output.path;
     let (role, shown) = (output.role, output.shown());
+    // A name of one of the process's open files is written through whatever it is: a file
+    // behind `/dev/stderr` is the one the shell opened, and replacing it would send the rest
+    // of the process's output to a file nobody can see.
+    if names_open_file(path) {
+        return Ok(Destination::Through(path.clone()));
+    }
     match fs::metadata(path) {
         Ok(meta) => {
             let kind = kind_of(&meta);
@@ -131,6 +141,14 @@ pub fn resolve(output: &OutputFile) -> Result<Destination, FileError> {
         }
         Err(err) => Err(write_failed(output, &err)),
     }
+}
+
+/// `/dev/stdin`, `/dev/stdout`, `/dev/stderr`, `/dev/fd/N`, `/proc/self/fd/N`.
+fn names_open_file(path: &Path) -> bool {
+    let text = path.to_string_lossy();
+    ["/dev/stdin", "/dev/stdout", "/dev/stderr"].contains(&text.as_ref())
+        || text.starts_with("/dev/fd/")
+        || text.starts_with("/proc/self/fd/")
 }
 
 fn write_failed(output: &OutputFile, err: &io::Error) -> FileError {

@@ -116,13 +116,15 @@ fn failed(output: &OutputFile, err: &io::Error, detail: &str) -> FileError {
     }
 }
 
-/// Opens a character device or FIFO for writing (no create, no truncate) and writes to it.
+/// Opens a character device, a FIFO or an open file's name (`/dev/stderr`) for writing and
+/// writes to it: no create, no truncate, appending (a file behind `/dev/fd/N` keeps what it
+/// holds).
 fn write_through<F>(output: &OutputFile, path: &Path, fill: F) -> Result<(), FileError>
 where
     F: FnOnce(&mut dyn Write) -> io::Result<()>,
 {
     let result = (|| {
-        let file = OpenOptions::new().write(true).open(path)?;
+        let file = OpenOptions::new().append(true).open(path)?;
         let mut out = BufWriter::new(file);
         fill(&mut out)?;
         out.flush()

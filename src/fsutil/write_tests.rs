@@ -299,3 +299,20 @@ fn a_missing_directory_is_refused() {
     assert!(matches!(err, FileError::NoDirectory { .. }), "{err:?}");
     let _ = fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn names_of_open_files_are_written_through_and_stdout_names_are_stdout() {
+    for path in ["/dev/stderr", "/dev/fd/2", "/proc/self/fd/2", "/dev/stdout"] {
+        let output = OutputFile::new("trace", path);
+        assert!(
+            matches!(resolve(&output), Ok(Destination::Through(_))),
+            "{path}: {:?}",
+            resolve(&output)
+        );
+    }
+    for path in ["-", "/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"] {
+        assert!(OutputFile::or_stdout("trace", path).is_stdout(), "{path}");
+        assert!(!OutputFile::new("trace", path).is_stdout(), "{path}");
+    }
+    assert!(!OutputFile::or_stdout("trace", "/dev/fd/2").is_stdout());
+}
