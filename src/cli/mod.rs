@@ -1,6 +1,6 @@
 //! The `rpl` command line (spec section 6): a thin front-end that parses arguments, calls the
-//! library and prints. Exit status: 0 success, 1 the program or check failed, 2 bad usage or
-//! bad input file.
+//! library and prints. Exit status: 0 success, 1 the program or check failed, 2 bad usage, a
+//! bad input file or an output that cannot be written (see `files.rs`).
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -29,7 +29,8 @@ pub enum Status {
     Success = 0,
     /// The program or check failed.
     Failed = 1,
-    /// Bad usage or a bad input file.
+    /// Bad usage, a bad input file, or an output that cannot be written (refused before the
+    /// run or failed after it).
     BadInput = 2,
 }
 

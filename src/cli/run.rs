@@ -2,7 +2,9 @@
 //! [--servo ideal|pid]`: runs a program on the simulated arm in its cell (`crate::cell::
 //! resolve_program_cell`: FILE's sibling NAME.cell.toml, else `--cell`, else `empty`), prints its
 //! TYPE output and a one-line summary that names the cell. Exit status 0 when it ends normally, 1
-//! on a runtime error, 2 for bad usage or a file (program, robot, cell) that does not load.
+//! on a runtime error, 2 for bad usage, a file (program, robot, cell) that does not load, or a
+//! trace or events file that cannot be written (refused before the run: an input, the other
+//! output, read-only, no such directory; or failed after it).
 
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
