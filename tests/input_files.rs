@@ -138,6 +138,7 @@ fn carriage_returns_alone_end_lines() {
     assert!(text(&out).contains("broken.rpl:3:5"), "{}", text(&out));
 }
 
+#[cfg(target_os = "linux")]
 #[test]
 fn endless_and_huge_inputs_are_refused_at_the_cap() {
     let dir = scratch("cap");
@@ -176,6 +177,7 @@ fn endless_and_huge_inputs_are_refused_at_the_cap() {
     );
 }
 
+#[cfg(unix)]
 #[test]
 fn a_program_can_be_read_from_a_fifo() {
     let dir = scratch("fifo");

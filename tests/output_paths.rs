@@ -7,6 +7,8 @@
 //! when run as root, so devices are exercised through a FIFO made in a scratch directory, with
 //! a reader thread whose wait is bounded, and through the unit tests of `rpl::fsutil`.
 
+#![cfg(unix)]
+
 use std::fs;
 use std::os::unix::fs::{MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};

@@ -464,6 +464,6 @@ fn process_running(_pid: u64) -> bool {
     false
 }
 
-#[cfg(test)]
+#[cfg(all(test, unix))]
 #[path = "write_tests.rs"]
 mod tests;
