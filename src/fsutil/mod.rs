@@ -41,10 +41,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
 }
 
 /// Writes the file `path` with bytes produced by `fill`, as [`write_with`] does, for callers
-/// that want an [`io::Error`].
+/// that want an [`io::Error`]: `fill`'s own error comes back as it was.
 pub fn write_atomic_with<F>(path: &Path, fill: F) -> io::Result<()>
 where
     F: FnOnce(&mut dyn Write) -> io::Result<()>,
 {
-    write_with(&OutputFile::new("file", path), fill).map_err(io::Error::from)
+    let mut own_error = None;
+    let result = write_with(&OutputFile::new("file", path), |out| {
+        fill(out).map_err(|err| {
+            let stand_in = io::Error::new(err.kind(), err.to_string());
+            own_error = Some(err);
+            stand_in
+        })
+    });
+    result.map_err(|err| own_error.unwrap_or_else(|| io::Error::from(err)))
 }
