@@ -17,6 +17,7 @@ pub mod lexer;
 pub mod monitor;
 pub mod numtext;
 pub mod parser;
+pub mod pendant;
 pub mod plot;
 pub mod rng;
 pub mod robot;
