@@ -6,7 +6,7 @@
 //! `NAME.cell.toml`. [`run_tests`] finds the tests under paths ([`discover`]), runs each program on
 //! the simulated arm and compares its trace with the golden one numerically, column by column
 //! ([`compare_traces`]), and its events line by line ([`compare_events`]); with `bless` it writes
-//! the golden files instead (atomically, through [`crate::fsutil::write_atomic`]).
+//! the golden files instead (both or neither, through [`crate::fsutil::write_together`]).
 
 mod compare;
 mod discover;
