@@ -14,6 +14,7 @@ mod files;
 mod fk;
 mod fmt;
 mod ik;
+mod lsp;
 pub mod output;
 mod pendant;
 mod pendant_terminal;
@@ -77,6 +78,8 @@ enum Command {
     Test(test::Args),
     /// Joint and tool-path plots of a trace (SVG or PNG)
     Plot(plot::Args),
+    /// The language server for editors (Language Server Protocol on stdin/stdout)
+    Lsp(lsp::Args),
 }
 
 /// Entry point of the binary.
@@ -107,6 +110,7 @@ pub fn main() -> ExitCode {
         Command::Pendant(args) => pendant::run(args),
         Command::Test(args) => test::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Lsp(args) => lsp::run(args),
     };
     status.into()
 }
