@@ -202,6 +202,8 @@ pub struct Engine {
     immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
+    /// Dry-run mode (`interp::dry_run`): `None` in a normal run.
+    pub(crate) dry_run: Option<Box<crate::interp::dry_run::DryRunState>>,
 }
 
 impl Engine {
@@ -257,6 +259,7 @@ impl Engine {
             failed_frames: Vec::new(),
             immediate_base: None,
             type_pending: String::new(),
+            dry_run: None,
         }
     }
 
@@ -493,21 +496,17 @@ impl Engine {
             Some(wait) => self.continue_wait(wait, instr, &program),
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
+                    // One period of the motion the statement waits for; a collision in it is
+                    // taken below, at once, not when the motion has ended.
                     self.tick(instr.line);
-                    return self.after_waiting_period(instr);
+                    Ok(Flow::Stay)
+                } else {
+                    self.execute(instr, &program, host)
                 }
-                self.execute(instr, &program, host)
             }
         };
         let result = match self.controller.take_collision() {
-            Some(hit) => Err(RuntimeError::new(
-                RuntimeErrorKind::Collision {
-                    object: hit.object,
-                    cell: self.controller.cell().origin.clone(),
-                    depth: hit.depth,
-                },
-                self.motion_span,
-            )),
+            Some(hit) => self.collision_found(hit, result),
             None => result,
         };
         // A servo that did not settle fails the program at its motion, like a collision.
@@ -790,7 +789,7 @@ impl Engine {
     }
 
     /// Adds the place to an error.
-    fn locate(&self, err: RuntimeError) -> RuntimeError {
+    pub(crate) fn locate(&self, err: RuntimeError) -> RuntimeError {
         let program = self
             .frames
             .last()
