@@ -480,7 +480,7 @@ fn malformed_messages_unknown_methods_and_lifecycle_errors_do_not_stop_it() {
         json!({"textDocument": {"uri": main}}),
     );
     assert_eq!(result[0]["name"], "main()");
-    // The dry run is not in this build: the code action is offered and says so when run.
+    // The code action "dry-run this program" is offered and runs `rpl check`'s dry run.
     let actions = client.request(
         "textDocument/codeAction",
         json!({"textDocument": {"uri": main}, "range": {"start": {"line": 3, "character": 0}, "end": {"line": 3, "character": 0}}, "context": {"diagnostics": []}}),
@@ -491,20 +491,7 @@ fn malformed_messages_unknown_methods_and_lifecycle_errors_do_not_stop_it() {
         "workspace/executeCommand",
         json!({"command": "rpl.dryRun", "arguments": arguments}),
     );
-    assert_eq!(result["ran"], false);
-    assert!(
-        result["reason"].as_str().unwrap().contains("not available"),
-        "{result}"
-    );
-    let message = client.wait_for("the dry run's message", |m| {
-        m["method"] == "window/showMessage"
-    });
-    assert!(
-        message["params"]["message"]
-            .as_str()
-            .unwrap()
-            .contains("dry run")
-    );
+    assert_eq!(result["ran"], true, "{result}");
     // After shutdown, requests are refused; exit then ends the process with status 0.
     let id = client.send_request("shutdown", Value::Null);
     client.response(id);
@@ -559,4 +546,47 @@ fn a_file_of_50000_lines_is_analysed_and_the_server_keeps_answering() {
             .contains("AUTO variable of `big`, a real")
     );
     assert!(client.shutdown().success());
+}
+
+#[test]
+fn the_dry_run_code_action_publishes_rpl_checks_problems_at_their_lines() {
+    // The program of tests/programs/check/out_of_reach.rpl: its `; expect:` comments name the
+    // three unreachable targets (0-based lines 3, 5 and 6), as `rpl check` reports them.
+    let dir = std::env::temp_dir().join(format!("rpl-lsp-dry-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("reach.rpl");
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/programs/check/out_of_reach.rpl"),
+    )
+    .unwrap();
+    std::fs::write(&path, &text).unwrap();
+    let mut client = Client::start();
+    client.initialize(&dir, json!({"robot": "puma560"}));
+    let reach = uri(&path);
+    client.open(&reach, &text);
+    assert_eq!(client.diagnostics(&reach), Vec::<Value>::new());
+    let result = client.request(
+        "workspace/executeCommand",
+        json!({"command": "rpl.dryRun", "arguments": [reach, "main"]}),
+    );
+    assert_eq!(result, json!({"ran": true, "problems": 3}));
+    let published = client.diagnostics(&reach);
+    let found: Vec<(String, u64)> = published
+        .iter()
+        .map(|d| {
+            assert_eq!(d["source"], "rpl dry run", "{d}");
+            (
+                d["code"].as_str().unwrap().to_string(),
+                d["range"]["start"]["line"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    let expected: Vec<(String, u64)> = [3, 5, 6]
+        .into_iter()
+        .map(|line| ("rpl::dryrun::out_of_reach".to_string(), line))
+        .collect();
+    assert_eq!(found, expected);
+    assert!(client.shutdown().success());
+    let _ = std::fs::remove_dir_all(&dir);
 }

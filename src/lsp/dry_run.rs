@@ -2,8 +2,10 @@
 //! the modules, the program, the robot and the cell, and gets back problems at spans of the
 //! modules, which it publishes as diagnostics. The server never runs programs itself.
 //!
-//! [`Unavailable`] is the runner of a build whose `rpl check` has no dry run: it says so, and
-//! the server shows that message instead of any result.
+//! [`CheckDryRun`] is the runner `rpl lsp` uses: `rpl check`'s own dry run
+//! ([`crate::dryrun::run`]), so the editor shows exactly the problems the command line reports.
+//! [`Unavailable`] is a runner that never runs anything (tests of the server's protocol use it):
+//! it says so, and the server shows that message instead of any result.
 
 use std::path::PathBuf;
 
@@ -66,13 +68,67 @@ pub trait DryRun: Send {
     fn run(&self, request: &DryRunRequest) -> Result<Vec<DryRunProblem>, String>;
 }
 
-/// The runner of a build without `rpl check`'s dry run.
+/// `rpl check`'s dry run behind the server's boundary: the first module of the request is
+/// parsed, the robot and cell loaded as the command line loads them, and the program run in
+/// dry-run mode. Each file is dry-run alone, as `rpl check` does, so every problem points into
+/// module 0.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CheckDryRun;
+
+/// The step budget of a dry run in the editor: 250,000 steps (statements and control periods,
+/// about 17 minutes of simulated motion at 4 ms), a twentieth of `rpl check`'s, because the
+/// server answers nothing else while it runs: a program that loops without end is reported
+/// as not ending after about a second instead of after `rpl check`'s full budget.
+pub const EDITOR_STEP_BUDGET: u64 = 250_000;
+
+impl DryRun for CheckDryRun {
+    fn run(&self, request: &DryRunRequest) -> Result<Vec<DryRunProblem>, String> {
+        let Some(first) = request.modules.first() else {
+            return Err("no module to dry-run".to_string());
+        };
+        let (module, syntax) = crate::parser::parse_module(&first.source);
+        if syntax.iter().any(|d| d.is_error()) {
+            return Err(format!(
+                "`{}` has syntax errors: fix them before a dry run",
+                first.name
+            ));
+        }
+        let robot = crate::robot::load_robot(&request.robot)
+            .map_err(|err| format!("robot `{}`: {err}", request.robot))?;
+        let cell = crate::cell::load_cell(&request.cell)
+            .map_err(|err| format!("cell `{}`: {err}", request.cell))?;
+        let options = crate::dryrun::Options {
+            program: Some(request.program.clone()),
+            step_budget: EDITOR_STEP_BUDGET,
+            ..crate::dryrun::Options::default()
+        };
+        let report =
+            crate::dryrun::run(&module, &first.source, &first.name, &robot, &cell, &options);
+        Ok(report
+            .problems
+            .into_iter()
+            .map(|problem| DryRunProblem {
+                module: 0,
+                span: problem.span,
+                code: problem.code,
+                severity: match problem.severity {
+                    crate::dryrun::Severity::Error => DryRunSeverity::Error,
+                    crate::dryrun::Severity::Warning => DryRunSeverity::Warning,
+                },
+                message: problem.message,
+                help: problem.help,
+            })
+            .collect())
+    }
+}
+
+/// A runner that never dry-runs (the server's protocol tests use it).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Unavailable;
 
 /// What [`Unavailable`] answers.
-pub const UNAVAILABLE: &str = "the dry run is not available in this build of RPL: `rpl check` \
-     has no dry run yet, so no program was run (syntax and static checks are still reported)";
+pub const UNAVAILABLE: &str = "the dry run is not available in this server: no program was run \
+     (syntax and static checks are still reported)";
 
 impl DryRun for Unavailable {
     fn run(&self, _request: &DryRunRequest) -> Result<Vec<DryRunProblem>, String> {

@@ -83,9 +83,8 @@ pub fn serve(input: impl Read + Send + 'static, output: impl Write, mut server: 
     }
 }
 
-/// `rpl lsp`: serves on stdin and stdout, dry-running through `rpl check`'s dry run when this
-/// build has one.
+/// `rpl lsp`: serves on stdin and stdout, dry-running through `rpl check`'s dry run.
 pub fn serve_stdio() -> i32 {
-    let server = Server::new(Box::new(dry_run::Unavailable));
+    let server = Server::new(Box::new(dry_run::CheckDryRun));
     serve(std::io::stdin(), std::io::stdout().lock(), server)
 }
