@@ -54,15 +54,16 @@ pub struct SourceText {
 }
 
 impl SourceText {
-    /// Indexes `text` (one pass).
+    /// Indexes `text` (one pass); a CR alone is shown as a line break
+    /// ([`crate::ast::excerpt_text`]).
     pub fn new(text: &str) -> Self {
         SourceText {
             line_starts: crate::ast::line_starts(text).into(),
-            text: text.into(),
+            text: crate::ast::excerpt_text(text).into(),
         }
     }
 
-    /// The text.
+    /// The text as excerpts show it.
     pub fn text(&self) -> &str {
         &self.text
     }
@@ -150,9 +151,10 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
-    /// Every excerpt of the indexed source is miette's excerpt of the whole text: same bytes,
-    /// span, line, column and line count, over random texts with every kind of line break
-    /// and multi-byte characters, random spans and context sizes.
+    /// Every excerpt of the indexed source is miette's excerpt of the whole text (as shown,
+    /// lone CRs as line breaks): same bytes, span, line, column and line count, over random
+    /// texts with every kind of line break and multi-byte characters, random spans and
+    /// context sizes.
     #[test]
     fn excerpts_are_those_of_the_whole_text() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(22);
@@ -172,7 +174,8 @@ mod tests {
             let span = SourceSpan::new(a.min(b).into(), a.max(b) - a.min(b));
             let (before, after) = (rng.random_range(0..4), rng.random_range(0..4));
             let indexed = SourceText::new(&text);
-            let whole = text.as_str().read_span(&span, before, after);
+            let shown = crate::ast::excerpt_text(&text);
+            let whole = shown.as_str().read_span(&span, before, after);
             let part = indexed.read_span(&span, before, after);
             match (whole, part) {
                 (Ok(whole), Ok(part)) => {

@@ -138,6 +138,37 @@ fn carriage_returns_alone_end_lines() {
     assert!(text(&out).contains("broken.rpl:3:5"), "{}", text(&out));
 }
 
+/// The excerpts of a CR-only file show each line on its own, numbered as an editor numbers it,
+/// with no carriage return left in them (a terminal would draw the lines over each other):
+/// syntax errors (`rpl run`, `rpl check`, the monitor's LOAD) and runtime errors alike.
+#[test]
+fn excerpts_of_cr_only_files_show_their_lines() {
+    let dir = scratch("cr-excerpt");
+    let broken = dir.join("broken.rpl");
+    fs::write(&broken, ".PROGRAM p()\r    x = 1\r    MVOE a\r.END\r").unwrap();
+    let failing = dir.join("failing.rpl");
+    fs::write(&failing, ".PROGRAM p()\r    x = 1\r    TYPE y\r.END\r").unwrap();
+    let load = format!("LOAD {}\n", s(&broken));
+    let reports = [
+        ("run", rpl(&["run", s(&broken)]), "MVOE a"),
+        ("check", rpl(&["check", s(&broken)]), "MVOE a"),
+        ("LOAD", rpl_with_input(&["repl"], &load), "MVOE a"),
+        ("runtime", rpl(&["run", s(&failing)]), "TYPE y"),
+    ];
+    for (what, out, bad_line) in reports {
+        let report = text(&out);
+        assert!(!report.contains('\r'), "{what}: {report:?}");
+        // miette shows one line of context each side.
+        for line in [
+            "2 │     x = 1".to_string(),
+            format!("3 │     {bad_line}"),
+            "4 │ .END".to_string(),
+        ] {
+            assert!(report.contains(&line), "{what}: no `{line}` in\n{report}");
+        }
+    }
+}
+
 #[cfg(target_os = "linux")]
 #[test]
 fn endless_and_huge_inputs_are_refused_at_the_cap() {

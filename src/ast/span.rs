@@ -63,6 +63,31 @@ pub fn line_starts(source: &str) -> Vec<usize> {
     starts
 }
 
+/// `source` as diagnostics show it: every `\r` alone becomes `\n`. miette's excerpts take a
+/// lone CR as a line break when they choose the context lines but as a character when they
+/// print them, so a CR-only file would show as one line numbered 1 with raw carriage returns
+/// in it (which a terminal draws over each other). One byte for one byte: every span and
+/// offset stays valid, and `\r\n` is kept.
+pub fn excerpt_text(source: &str) -> String {
+    if !source.contains('\r') {
+        return source.to_string();
+    }
+    let bytes = source.as_bytes();
+    let shown: Vec<u8> = bytes
+        .iter()
+        .enumerate()
+        .map(|(index, &byte)| {
+            if byte == b'\r' && bytes.get(index + 1) != Some(&b'\n') {
+                b'\n'
+            } else {
+                byte
+            }
+        })
+        .collect();
+    // Only ASCII bytes were exchanged for ASCII bytes: still UTF-8.
+    String::from_utf8(shown).unwrap_or_else(|_| source.to_string())
+}
+
 impl From<std::ops::Range<usize>> for Span {
     fn from(range: std::ops::Range<usize>) -> Self {
         Span::new(range.start, range.end)
@@ -162,5 +187,22 @@ impl chumsky::span::Span for Span {
 
     fn end(&self) -> usize {
         self.end
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A CR alone becomes LF, CR LF stays, nothing moves: the shown text's line starts are
+    /// the source's.
+    #[test]
+    fn excerpt_text_turns_lone_carriage_returns_into_line_feeds_in_place() {
+        let source = "a\rb\r\nc\r\r\né\r";
+        let shown = excerpt_text(source);
+        assert_eq!(shown, "a\nb\r\nc\n\r\né\n");
+        assert_eq!(shown.len(), source.len());
+        assert_eq!(line_starts(&shown), line_starts(source));
+        assert_eq!(excerpt_text("x\ny"), "x\ny");
     }
 }

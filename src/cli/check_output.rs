@@ -186,7 +186,7 @@ impl Finding {
             source: NamedSource::new(
                 file,
                 if render.is_some() {
-                    source.to_string()
+                    crate::ast::excerpt_text(source)
                 } else {
                     String::new()
                 },

@@ -244,7 +244,10 @@ impl Engine {
             frames: Vec::new(),
             controller: Controller::new(robot, options.controller),
             rng: SplitMix64::new(options.seed),
-            source: Arc::new(NamedSource::new(file_name, source.to_string())),
+            source: Arc::new(NamedSource::new(
+                file_name,
+                crate::ast::excerpt_text(source),
+            )),
             lines,
             wait: None,
             state: RunState::Idle,

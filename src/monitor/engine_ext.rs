@@ -48,7 +48,10 @@ impl Engine {
         self.programs = programs;
         self.program_order = order;
         self.lines = lines;
-        self.source = Arc::new(NamedSource::new(file_name, source.to_string()));
+        self.source = Arc::new(NamedSource::new(
+            file_name,
+            crate::ast::excerpt_text(source),
+        ));
     }
 
     /// Adds the entries of a data section to the globals (replacing same-named ones).
