@@ -397,7 +397,8 @@ fn read_module(path: &Path) -> Option<String> {
         return None;
     }
     let bytes = std::fs::read(path).ok()?;
-    Some(String::from_utf8_lossy(&bytes).into_owned())
+    // As every command reads a module: invalid UTF-8 as U+FFFD, a byte order mark dropped.
+    Some(crate::fsutil::text_of(bytes))
 }
 
 fn collect_modules(dir: &Path, depth: usize, found: &mut Vec<PathBuf>) {
@@ -426,5 +427,25 @@ fn collect_modules(dir: &Path, depth: usize, found: &mut Vec<PathBuf>) {
         } else if kind.is_file() && is_module_path(&path) {
             found.push(path);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A module on disk reads as every command reads it: without its byte order mark (an
+    /// editor does not show one, so columns on the first line agree), bad bytes as U+FFFD.
+    #[test]
+    fn modules_on_disk_lose_their_byte_order_mark() {
+        let dir = std::env::temp_dir().join(format!("rpl-lsp-bom-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("bom.rpl");
+        std::fs::write(&path, b"\xef\xbb\xbf.PROGRAM a()\n    TYPE \"\xff\"\n.END\n").unwrap();
+        assert_eq!(
+            read_module(&path).unwrap(),
+            ".PROGRAM a()\n    TYPE \"\u{fffd}\"\n.END\n"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

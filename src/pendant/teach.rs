@@ -225,7 +225,13 @@ impl Teaching {
             return Ok(());
         };
         let text = self.module_text(globals);
-        crate::fsutil::write_atomic(path, text.as_bytes()).map_err(|err| PendantError::Save {
+        // Through the one output module: a regular file atomically, a link's target, a device
+        // written through; a read-only file refused.
+        crate::fsutil::write(
+            &crate::fsutil::OutputFile::new("taught module", path),
+            text.as_bytes(),
+        )
+        .map_err(|err| PendantError::Save {
             path: path.display().to_string(),
             message: err.to_string(),
         })
@@ -241,4 +247,52 @@ pub(crate) fn parse_module_text(text: &str) -> Parse {
 /// Whether a global value is a recorded point (a location the display lists).
 pub(crate) fn is_point(value: &Value) -> bool {
     matches!(value, Value::Trans(_) | Value::PPoint(_))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("rpl-teach-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// Saving goes through `fsutil`: a link's target is written and the link stays, and a
+    /// read-only module is refused, named as the taught module, with its old text kept (a
+    /// rename would have replaced it).
+    #[cfg(unix)]
+    #[test]
+    fn save_writes_a_links_target_and_refuses_a_read_only_module() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = scratch("save");
+        let target = dir.join("cell.v2");
+        std::fs::write(&target, "old\n").unwrap();
+        let link = dir.join("link.v2");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        Teaching::new(Some(link.clone()), "pick").save(&[]).unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        let saved = std::fs::read_to_string(&target).unwrap();
+        assert!(saved.starts_with(".PROGRAM pick()"), "{saved}");
+
+        let read_only = dir.join("ro.v2");
+        std::fs::write(&read_only, "old\n").unwrap();
+        std::fs::set_permissions(&read_only, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let err = Teaching::new(Some(read_only.clone()), "pick")
+            .save(&[])
+            .unwrap_err();
+        assert!(
+            matches!(&err, PendantError::Save { message, .. } if message.contains("the taught module") && message.contains("read-only")),
+            "{err}"
+        );
+        assert_eq!(std::fs::read_to_string(&read_only).unwrap(), "old\n");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
