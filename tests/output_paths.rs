@@ -305,6 +305,55 @@ fn store_removes_a_stale_temporary_file_of_a_killed_store() {
     assert!(!stale.exists());
 }
 
+/// The monitor's robot and cell files are its inputs: STORE refuses to write over them (by
+/// any spelling), keeps them as they were and the session goes on; storing back into the
+/// module it LOADed is what STORE is for.
+#[test]
+fn store_refuses_the_sessions_robot_and_cell_files() {
+    let dir = scratch("store-inputs");
+    let robot = dir.join("arm.toml");
+    let robot_text =
+        fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/puma560.toml")).unwrap();
+    fs::write(&robot, &robot_text).unwrap();
+    let program = program_in(&dir);
+    let cell = dir.join("p.cell.toml");
+    let cell_text = "name = \"bench\"\n";
+    fs::write(&cell, cell_text).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(["repl", "--robot", s(&robot), s(&program)])
+        .current_dir(&dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"STORE arm.toml\nSTORE ./p.cell.toml\nSTORE p.rpl\n")
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let transcript = stdout(&out);
+    assert_eq!(out.status.code(), Some(1), "{transcript}");
+    assert_eq!(
+        transcript.matches("rpl::file::same_file").count(),
+        2,
+        "{transcript}"
+    );
+    assert!(transcript.contains("the robot file"), "{transcript}");
+    assert!(transcript.contains("the cell file"), "{transcript}");
+    assert_eq!(fs::read_to_string(&robot).unwrap(), robot_text);
+    assert_eq!(fs::read_to_string(&cell).unwrap(), cell_text);
+    assert!(transcript.contains("Stored 1 program"), "{transcript}");
+    assert!(
+        fs::read_to_string(&program)
+            .unwrap()
+            .starts_with(".PROGRAM p()")
+    );
+}
+
 /// Reads a FIFO on a thread: the bytes arrive on the channel when the writer closes it.
 fn fifo_reader(path: &Path) -> mpsc::Receiver<Vec<u8>> {
     let (send, receive) = mpsc::channel();

@@ -13,8 +13,9 @@ use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
 use std::rc::Rc;
 
-use super::{Status, eprint_diagnostic};
+use super::{Status, eprint_diagnostic, files};
 use crate::cell::resolve_program_cell;
+use crate::fsutil::InputFile;
 use crate::monitor::{Output, Session, SessionOptions};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 
@@ -55,11 +56,14 @@ pub fn run(args: Args) -> Status {
     };
     // One rule with `rpl run`: the first file is the program whose cell file counts.
     let first = args.files.first().map(PathBuf::as_path);
+    let mut inputs: Vec<InputFile> = Vec::new();
+    inputs.extend(files::robot_input(&args.robot));
     let cell = match resolve_program_cell(first, args.cell.as_deref()) {
         Ok((cell, choice)) => {
             if let Some(note) = choice.ignored_flag_note() {
                 eprintln!("rpl repl: {note}");
             }
+            inputs.extend(files::cell_input(&choice.spec()));
             cell
         }
         Err(err) => {
@@ -78,6 +82,7 @@ pub fn run(args: Args) -> Status {
     let make = move || {
         let mut session = Session::new(robot, options);
         session.engine.controller_mut().set_cell(cell);
+        session.set_inputs(inputs);
         let mut start = Output::default();
         for file in &files {
             session.load_file(file, &mut start);

@@ -441,7 +441,11 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("rpl-lsp-bom-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("bom.rpl");
-        std::fs::write(&path, b"\xef\xbb\xbf.PROGRAM a()\n    TYPE \"\xff\"\n.END\n").unwrap();
+        std::fs::write(
+            &path,
+            b"\xef\xbb\xbf.PROGRAM a()\n    TYPE \"\xff\"\n.END\n",
+        )
+        .unwrap();
         assert_eq!(
             read_module(&path).unwrap(),
             ".PROGRAM a()\n    TYPE \"\u{fffd}\"\n.END\n"

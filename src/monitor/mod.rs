@@ -127,6 +127,8 @@ pub struct Session {
     pub(crate) dry_start: Option<Vec<f64>>,
     color: bool,
     quit: bool,
+    /// The files the session runs with (robot, cell): STORE never writes over them.
+    inputs: Vec<crate::fsutil::InputFile>,
 }
 
 impl Session {
@@ -149,7 +151,19 @@ impl Session {
             dry_start: None,
             color: options.color,
             quit: false,
+            inputs: Vec::new(),
         }
+    }
+
+    /// Names the files the session runs with (its robot and cell files), which STORE refuses
+    /// to write over (`rpl::file::same_file`), as `rpl run` refuses a trace onto them.
+    pub fn set_inputs(&mut self, inputs: Vec<crate::fsutil::InputFile>) {
+        self.inputs = inputs;
+    }
+
+    /// The files STORE may not write over.
+    pub(crate) fn inputs(&self) -> &[crate::fsutil::InputFile] {
+        &self.inputs
     }
 
     /// The engine (read only: the arm, the globals).

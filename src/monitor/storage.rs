@@ -146,7 +146,12 @@ impl Session {
             out.line(stored);
             return;
         }
-        match crate::fsutil::write(&OutputFile::new("module", file), text.as_bytes()) {
+        // The session's robot and cell files are inputs: a STORE over one would lose it. A
+        // module file LOADed earlier is not: storing back into it is what STORE is for.
+        let output = OutputFile::new("module", file);
+        let written = crate::fsutil::check_outputs(self.inputs(), std::slice::from_ref(&output))
+            .and_then(|()| crate::fsutil::write(&output, text.as_bytes()));
+        match written {
             Ok(()) => {
                 out.line(format!("{stored} in {file}"));
                 if text.len() as u64 > SOURCE_LIMIT {
