@@ -93,3 +93,16 @@ fn a_golden_test_reports_the_first_hundred() {
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
     assert_capped(&text(&out));
 }
+
+#[test]
+fn fmt_renders_the_first_hundred() {
+    let program = broken_program("fmt");
+    let out = rpl(&["fmt", program.to_str().unwrap()], "");
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let report = text(&out);
+    assert_capped(&report);
+    assert!(
+        report.contains(&format!("{ERRORS} syntax errors")),
+        "{report}"
+    );
+}

@@ -393,6 +393,57 @@ fn a_fifo_output_is_written_through_and_stays_a_fifo() {
     );
 }
 
+/// `rpl fmt` rewrites a file in place: a FIFO is refused before it is opened (reading it would
+/// wait for a writer, and writing the result back would wait for a reader), and it stays a
+/// FIFO. `--check` writes nothing, so it may read one.
+#[test]
+fn fmt_refuses_to_rewrite_a_fifo() {
+    let dir = scratch("fmt-fifo");
+    let fifo = dir.join("module.rpl");
+    make_fifo(&fifo);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(["fmt", s(&fifo)])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Bounded wait: a command that opened the FIFO would block; it is killed and the test
+    // fails.
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() && started.elapsed() < Duration::from_secs(20) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    if child.try_wait().unwrap().is_none() {
+        let _ = child.kill();
+        let _ = child.wait();
+        panic!("rpl fmt waited on the FIFO");
+    }
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("rpl::file::not_rewritable"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(
+        fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo_like()
+    );
+
+    // --check reads what a writer puts in the FIFO and shows the changes.
+    let writer = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || fs::write(&fifo, ".PROGRAM p()\nx=1\n.END\n"))
+    };
+    let out = rpl(&["fmt", "--check", s(&fifo)]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stdout(&out).contains("+    x = 1"), "{}", stdout(&out));
+    writer.join().unwrap().unwrap();
+}
+
 /// `FileType::is_fifo` through the unix extension trait, named for the assertion above.
 trait FifoLike {
     fn is_fifo_like(&self) -> bool;

@@ -7,11 +7,14 @@
 //! text is kept next to it, so that every name sees the new text. With `--check` nothing is
 //! written: a file that is not formatted is shown as a unified diff (no context lines) and the
 //! exit status is 1. A file with syntax errors is never formatted: its diagnostics are
-//! printed, exit status 2; so is a file that cannot be read or written.
+//! printed (the first hundred in full, then a count), exit status 2; so is a file that cannot
+//! be read or written, and, without `--check`, a file that is not a regular file (a FIFO, a
+//! device: refused before it is read, `rpl::file::not_rewritable`).
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
-use super::{Status, eprint_diagnostic, files};
+use super::{Status, files};
 use crate::fsutil::OutputFile;
 
 /// Arguments of `rpl fmt`.
@@ -28,6 +31,14 @@ pub struct Args {
 pub fn run(args: Args) -> Status {
     let path = &args.file;
     let display = path.display().to_string();
+    let output = OutputFile::new("module", path);
+    // A FIFO or a device would be read and then written back into (a FIFO waits for a reader
+    // that never comes): refused before it is read. `--check` writes nothing.
+    if !args.check
+        && let Err(err) = crate::fsutil::check_rewritable(&output)
+    {
+        return files::report(&err);
+    }
     let source = match files::read_module(path) {
         Ok(source) => source,
         Err(status) => return status,
@@ -35,9 +46,14 @@ pub fn run(args: Args) -> Status {
     let formatted = match crate::format::format_module(&source) {
         Ok(formatted) => formatted,
         Err(errors) => {
-            for error in &errors {
-                eprint_diagnostic(&error.with_source(&display, &source));
-            }
+            // The first hundred in full against one indexed copy of the source (linear), then
+            // a count, as `rpl check` and `rpl run` do.
+            let text = crate::diagnostic::SourceText::new(&source);
+            let color = std::io::stderr().is_terminal();
+            eprint!(
+                "{}",
+                crate::diagnostic::render_file_diagnostics(&display, &text, &errors, color)
+            );
             eprintln!(
                 "rpl fmt: {display} not formatted: {} syntax error{}",
                 errors.len(),
@@ -53,7 +69,7 @@ pub fn run(args: Args) -> Status {
         print!("{}", unified_diff(&display, &source, &formatted));
         return Status::Failed;
     }
-    match crate::fsutil::write(&OutputFile::new("module", path), formatted.as_bytes()) {
+    match crate::fsutil::write(&output, formatted.as_bytes()) {
         Ok(()) => Status::Success,
         Err(err) => files::report(&err),
     }

@@ -91,6 +91,20 @@ pub enum FileError {
         kind: &'static str,
     },
 
+    /// A file a command rewrites in place (`rpl fmt`) that is not a regular file: reading a
+    /// FIFO or a device and writing the result back into it means nothing (a FIFO would wait
+    /// for a reader that never comes).
+    #[error("the {role} {path} is a {kind}: rpl fmt rewrites a regular file in place")]
+    #[diagnostic(
+        code(rpl::file::not_rewritable),
+        help("format a regular file; `rpl fmt --check` reads any file and shows the changes")
+    )]
+    NotRewritable {
+        role: &'static str,
+        path: String,
+        kind: &'static str,
+    },
+
     /// Two of a command's files are one file: writing one would destroy the other.
     #[error("the {role} {path} is the same file as the {other_role} {other_path}")]
     #[diagnostic(
@@ -128,7 +142,9 @@ impl FileError {
                 ErrorKind::PermissionDenied
             }
             FileError::NoDirectory { .. } => ErrorKind::NotFound,
-            FileError::UnsupportedKind { .. } => ErrorKind::Unsupported,
+            FileError::UnsupportedKind { .. } | FileError::NotRewritable { .. } => {
+                ErrorKind::Unsupported
+            }
             FileError::SameFile { .. } => ErrorKind::InvalidInput,
         }
     }

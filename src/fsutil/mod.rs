@@ -28,7 +28,7 @@ mod write;
 
 pub use error::FileError;
 pub use input::{DATA_LIMIT, InputKind, SOURCE_LIMIT, read_text, text_of};
-pub use resolve::{Destination, InputFile, OutputFile, check_outputs, resolve};
+pub use resolve::{Destination, InputFile, OutputFile, check_outputs, check_rewritable, resolve};
 pub use write::{write, write_together, write_with};
 
 use std::io::{self, Write};

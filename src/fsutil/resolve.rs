@@ -144,6 +144,33 @@ pub fn resolve(output: &OutputFile) -> Result<Destination, FileError> {
 }
 
 /// `/dev/stdin`, `/dev/stdout`, `/dev/stderr`, `/dev/fd/N`, `/proc/self/fd/N`.
+/// Refuses a file that a command reads and then rewrites in place (`rpl fmt`) when it is not
+/// a regular file (a FIFO, a device, a name of one of the process's open files), before it is
+/// read. A file that does not exist passes: reading it reports that.
+pub fn check_rewritable(output: &OutputFile) -> Result<(), FileError> {
+    let refuse = |kind| FileError::NotRewritable {
+        role: output.role,
+        path: output.shown(),
+        kind,
+    };
+    if output.is_stdout() || names_open_file(&output.path) {
+        return Err(refuse("name of an open stream"));
+    }
+    match fs::metadata(&output.path) {
+        Ok(meta) => match kind_of(&meta) {
+            Kind::Regular => Ok(()),
+            Kind::Directory => Err(FileError::Directory {
+                role: output.role,
+                path: output.shown(),
+            }),
+            Kind::CharDevice => Err(refuse("character device")),
+            Kind::Fifo => Err(refuse("FIFO")),
+            Kind::Other(kind) => Err(refuse(kind)),
+        },
+        Err(_) => Ok(()),
+    }
+}
+
 fn names_open_file(path: &Path) -> bool {
     let text = path.to_string_lossy();
     ["/dev/stdin", "/dev/stdout", "/dev/stderr"].contains(&text.as_ref())
