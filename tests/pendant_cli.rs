@@ -443,6 +443,41 @@ fn bad_script_lines_are_located_with_a_suggestion_and_the_session_goes_on() {
     assert_eq!(lines, [2, 4, 5]);
 }
 
+/// A script's lines end at LF, CR LF or a CR alone, as in every file RPL reads: the same lines
+/// run and are refused, at the same line numbers, and the excerpt shows the line on its own.
+#[test]
+fn script_lines_may_end_in_a_carriage_return_alone() {
+    let dir = temp_dir("cr");
+    for ending in ["\r\n", "\r"] {
+        let script = [
+            "enable on",
+            "recrod",
+            "jog j2 -5",
+            "jog +q 3",
+            "speed 300",
+            "jog j1 5",
+        ]
+        .map(|line| format!("{line}{ending}"))
+        .concat();
+        let out = rpl(&["pendant", "--script", "-", "--json"], &dir, &script);
+        assert_eq!(out.status.code(), Some(2), "{ending:?}");
+        let stderr = text(&out.stderr);
+        assert!(stderr.contains("stdin:2:1"), "{ending:?}: {stderr}");
+        assert!(stderr.contains("stdin:4:5"), "{ending:?}: {stderr}");
+        assert!(stderr.contains("2 │ recrod\n"), "{ending:?}: {stderr}");
+        assert!(!stderr.contains('\r'), "{ending:?}: {stderr:?}");
+        let state: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(nums(&state["joints"]), [5.0, 85.0, -90.0, 0.0, 0.0, 0.0]);
+        let lines: Vec<u64> = state["refusals"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["line"].as_u64().unwrap())
+            .collect();
+        assert_eq!(lines, [2, 4, 5], "{ending:?}");
+    }
+}
+
 #[test]
 fn the_json_has_exactly_the_issue_s_keys() {
     let dir = temp_dir("json");

@@ -122,14 +122,17 @@ pub fn run_script(
     mut report: impl FnMut(&ScriptRefusal),
     mut report_error: impl FnMut(&ScriptError),
 ) -> ScriptOutcome {
-    let source = Arc::new(NamedSource::new(name, script.to_string()));
+    let source = Arc::new(NamedSource::new(name, crate::ast::excerpt_text(script)));
     let mut outcome = ScriptOutcome::default();
     pendant.take_notices();
-    let mut offset = 0;
-    for (index, raw) in script.split_inclusive('\n').enumerate() {
-        let line_start = offset;
-        offset += raw.len();
-        let text = raw.trim_end_matches(['\n', '\r']);
+    // Lines end at LF, CR LF or a CR alone, as in every file RPL reads.
+    let starts = crate::ast::line_starts(script);
+    for (index, &line_start) in starts.iter().enumerate() {
+        if line_start == script.len() {
+            break;
+        }
+        let end = starts.get(index + 1).copied().unwrap_or(script.len());
+        let text = script[line_start..end].trim_end_matches(['\n', '\r']);
         let number = index + 1;
         let command = match parse_line(text) {
             Ok(Some(command)) => command,
