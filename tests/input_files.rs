@@ -258,3 +258,53 @@ fn fmt_reads_cr_only_files_as_lines() {
     );
     assert_eq!(fs::read_to_string(&cr).unwrap(), formatted);
 }
+
+fn rpl_with_bytes(args: &[&str], input: &[u8]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the rpl binary runs");
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// A scripted monitor session reads its standard input as RPL reads a file: lines end at a CR
+/// alone too (a PROMPT's answer included), a byte order mark at the start is dropped, and a
+/// line with a stray byte is run with U+FFFD in it, the lines after it still read (they were
+/// silently dropped, the session ending with status 0).
+#[test]
+fn a_monitor_script_reads_as_a_file_reads() {
+    let script = b"\xef\xbb\xbfTYPE 1\r.PROGRAM a()\r    PROMPT \"n? \", n\r    TYPE n * 2\r.END\rEXECUTE a\r21\rTYPE \"\xff\"\rTYPE 3\r";
+    let out = rpl_with_bytes(&["repl"], script);
+    let transcript = text(&out);
+    assert_eq!(out.status.code(), Some(0), "{transcript}");
+    assert!(transcript.starts_with(". TYPE 1\n1\n"), "{transcript:?}");
+    assert!(transcript.contains("n? 21\n42\n"), "{transcript}");
+    assert!(
+        transcript.contains(". TYPE \"\u{fffd}\"\n\u{fffd}\n"),
+        "{transcript}"
+    );
+    assert!(transcript.contains(". TYPE 3\n3\n"), "{transcript}");
+    assert!(!transcript.contains('\r'), "{transcript:?}");
+}
+
+/// `rpl repl < /dev/zero`: one endless line, refused after 1 MiB (it took all the memory,
+/// then aborted), exit status 2.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_monitor_script_with_an_endless_line_stops_at_the_cap() {
+    let out = Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .arg("repl")
+        .stdin(fs::File::open("/dev/zero").unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("rpl::file::line_too_long"),
+        "{}",
+        text(&out)
+    );
+}

@@ -4,18 +4,20 @@
 //!   the output reads as a transcript, then handled; a program started by EXECUTE, PROCEED or
 //!   RETRY runs until it ends, pauses or fails before the next line is read, which makes
 //!   transcripts reproducible. Diagnostics are plain text on stdout, in order with the rest.
-//!   A PROMPT takes the next input line as its answer (shown after the question). Exit
-//!   status 1 when any command failed, else 0.
+//!   A PROMPT takes the next input line as its answer (shown after the question). Input lines
+//!   are read as a file's ([`crate::fsutil::Lines`]: LF, CR LF or a CR alone, bad bytes as
+//!   U+FFFD, each line at most 1 MiB). Exit status 1 when any command failed, 2 when the input
+//!   could not be read (a line over the cap), else 0.
 //! - stdin a terminal: the rustyline front-end in `crate::cli::repl_terminal`.
 
 use std::cell::RefCell;
-use std::io::{BufRead, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::rc::Rc;
 
 use super::{Status, eprint_diagnostic, files};
 use crate::cell::resolve_program_cell;
-use crate::fsutil::InputFile;
+use crate::fsutil::{FileError, InputFile, Lines};
 use crate::monitor::{Output, Session, SessionOptions};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 
@@ -103,17 +105,39 @@ pub fn run(args: Args) -> Status {
 /// The scripted monitor: see the module documentation.
 fn scripted(mut session: Session) -> Status {
     // The input lines are shared with PROMPT, which reads its answer from the next one.
-    let lines = Rc::new(RefCell::new(std::io::stdin().lock().lines()));
+    // Lines end at LF, CR LF or a CR alone; bad bytes become U+FFFD; a line over 1 MiB ends
+    // the session (`rpl repl < /dev/zero`).
+    let lines = Rc::new(RefCell::new(Lines::new(
+        std::io::stdin().lock(),
+        "monitor script",
+        "standard input",
+    )));
     let answers = lines.clone();
-    session.set_prompt_answers(Box::new(move |_| {
-        answers.borrow_mut().next().and_then(Result::ok)
+    let input_error: Rc<RefCell<Option<FileError>>> = Rc::default();
+    let answer_error = input_error.clone();
+    session.set_prompt_answers(Box::new(move |_| match answers.borrow_mut().next()? {
+        Ok(answer) => Some(answer),
+        Err(err) => {
+            *answer_error.borrow_mut() = Some(err);
+            None
+        }
     }));
     let mut stdout = std::io::stdout().lock();
     let mut errors = 0;
     loop {
+        if input_error.borrow().is_some() {
+            break;
+        }
         let next = lines.borrow_mut().next();
-        let Some(Ok(line)) = next else { break };
-        let line = line.trim_end_matches('\r');
+        let line = match next {
+            None => break,
+            Some(Ok(line)) => line,
+            Some(Err(err)) => {
+                *input_error.borrow_mut() = Some(err);
+                break;
+            }
+        };
+        let line = line.as_str();
         let _ = writeln!(stdout, "{}{line}", session.prompt());
         let mut out = session.handle_line(line);
         if session.is_executing() {
@@ -125,11 +149,19 @@ fn scripted(mut session: Session) -> Status {
             break;
         }
     }
+    // Input that could not be read ends the session as a bad file (exit status 2).
+    let input_error = input_error.borrow_mut().take();
+    if let Some(err) = &input_error {
+        let _ = stdout.write_all(crate::diagnostic::render_plain(err).as_bytes());
+    }
     // A script that ends inside `.PROGRAM` lost that program: an error.
     let out = session.end_of_input();
     errors += out.errors;
     let _ = stdout.write_all(out.text.as_bytes());
     let _ = stdout.flush();
+    if input_error.is_some() {
+        return Status::BadInput;
+    }
     if errors > 0 {
         Status::Failed
     } else {

@@ -35,6 +35,21 @@ pub enum FileError {
         kind: &'static str,
     },
 
+    /// A line of a stream of commands (the monitor's standard input) longer than RPL reads.
+    #[error("line {line} of the {role} on {path} is longer than {limit}")]
+    #[diagnostic(
+        code(rpl::file::line_too_long),
+        help(
+            "commands are read one line at a time, each up to 1 MiB: is this the right input? Nothing after it was read"
+        )
+    )]
+    LineTooLong {
+        role: &'static str,
+        path: String,
+        line: usize,
+        limit: &'static str,
+    },
+
     /// A directory where a file was expected (to read or to write).
     #[error("the {role} {path} is a directory, not a file")]
     #[diagnostic(code(rpl::file::directory), help("give the path of a file"))]
@@ -136,7 +151,7 @@ impl FileError {
         use std::io::ErrorKind;
         match self {
             FileError::Unreadable { .. } | FileError::WriteFailed { .. } => ErrorKind::Other,
-            FileError::TooLarge { .. } => ErrorKind::FileTooLarge,
+            FileError::TooLarge { .. } | FileError::LineTooLong { .. } => ErrorKind::FileTooLarge,
             FileError::Directory { .. } => ErrorKind::IsADirectory,
             FileError::ReadOnly { .. } | FileError::DirectoryNotWritable { .. } => {
                 ErrorKind::PermissionDenied

@@ -108,6 +108,134 @@ pub fn text_of(bytes: Vec<u8>) -> String {
     text
 }
 
+/// The longest line [`Lines`] reads: 1 MiB, some ten thousand times a monitor command.
+pub const LINE_LIMIT: usize = 1024 * 1024;
+
+/// The lines of a stream of commands (the scripted monitor's standard input), read one at a
+/// time as they arrive: a line ends at LF, CR LF or a CR alone, as in every file RPL reads; a
+/// leading byte order mark is dropped; invalid UTF-8 becomes U+FFFD (the line is still run, and
+/// reported where it is wrong). A line longer than [`LINE_LIMIT`] is
+/// [`FileError::LineTooLong`] and ends the stream, so `rpl repl < /dev/zero` stops at once
+/// instead of filling the memory.
+pub struct Lines<R> {
+    reader: R,
+    role: &'static str,
+    name: String,
+    read: usize,
+    done: bool,
+}
+
+impl<R: io::BufRead> Lines<R> {
+    /// The lines of `reader`, named `role` on `name` in errors ("monitor script", "standard
+    /// input").
+    pub fn new(reader: R, role: &'static str, name: impl Into<String>) -> Self {
+        Lines {
+            reader,
+            role,
+            name: name.into(),
+            read: 0,
+            done: false,
+        }
+    }
+
+    fn unreadable(&self, err: &io::Error) -> FileError {
+        FileError::Unreadable {
+            role: self.role,
+            path: self.name.clone(),
+            reason: err.to_string(),
+        }
+    }
+
+    /// The bytes of the next line without its break; `None` at the end.
+    fn next_bytes(&mut self) -> Result<Option<Vec<u8>>, FileError> {
+        let mut bytes = Vec::new();
+        loop {
+            let buffer = match self.reader.fill_buf() {
+                Ok(buffer) => buffer,
+                Err(err) if err.kind() == io::ErrorKind::Interrupted => continue,
+                Err(err) => return Err(self.unreadable(&err)),
+            };
+            if buffer.is_empty() {
+                // The end: the last line needs no break after it.
+                return Ok((!bytes.is_empty()).then_some(bytes));
+            }
+            let Some(at) = buffer.iter().position(|&b| b == b'\n' || b == b'\r') else {
+                let taken = buffer.len();
+                bytes.extend_from_slice(buffer);
+                self.reader.consume(taken);
+                if bytes.len() > LINE_LIMIT {
+                    return Err(FileError::LineTooLong {
+                        role: self.role,
+                        path: self.name.clone(),
+                        line: self.read + 1,
+                        limit: "1 MiB",
+                    });
+                }
+                continue;
+            };
+            let carriage_return = buffer[at] == b'\r';
+            bytes.extend_from_slice(&buffer[..at]);
+            self.reader.consume(at + 1);
+            if carriage_return {
+                // CR LF is one break: look at the next byte (waiting for it if need be).
+                loop {
+                    match self.reader.fill_buf() {
+                        Ok(next) => {
+                            if next.first() == Some(&b'\n') {
+                                self.reader.consume(1);
+                            }
+                            break;
+                        }
+                        Err(err) if err.kind() == io::ErrorKind::Interrupted => continue,
+                        // The line is complete; the error shows at the next read.
+                        Err(_) => break,
+                    }
+                }
+            }
+            if bytes.len() > LINE_LIMIT {
+                return Err(FileError::LineTooLong {
+                    role: self.role,
+                    path: self.name.clone(),
+                    line: self.read + 1,
+                    limit: "1 MiB",
+                });
+            }
+            return Ok(Some(bytes));
+        }
+    }
+}
+
+impl<R: io::BufRead> Iterator for Lines<R> {
+    type Item = Result<String, FileError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        match self.next_bytes() {
+            Ok(Some(bytes)) => {
+                self.read += 1;
+                Some(Ok(if self.read == 1 {
+                    text_of(bytes)
+                } else {
+                    match String::from_utf8(bytes) {
+                        Ok(text) => text,
+                        Err(err) => String::from_utf8_lossy(err.as_bytes()).into_owned(),
+                    }
+                }))
+            }
+            Ok(None) => {
+                self.done = true;
+                None
+            }
+            Err(err) => {
+                self.done = true;
+                Some(Err(err))
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -160,6 +288,70 @@ mod tests {
     fn an_endless_device_stops_at_the_cap() {
         let err = read_text(Path::new("/dev/zero"), "program", InputKind::Source).unwrap_err();
         assert!(matches!(err, FileError::TooLarge { .. }), "{err:?}");
+    }
+
+    fn lines_of(bytes: &[u8]) -> Vec<Result<String, FileError>> {
+        Lines::new(bytes, "monitor script", "standard input").collect()
+    }
+
+    /// LF, CR LF and a CR alone each end one line (`\r\r\n` is two); the last line needs no
+    /// break; a byte order mark at the very start is dropped; bad bytes become U+FFFD and the
+    /// lines after them are still read.
+    #[test]
+    fn lines_end_at_every_kind_of_break() {
+        let got: Vec<String> = lines_of(b"\xef\xbb\xbfa\nb\r\nc\rd\r\r\ne\xff\n\nf")
+            .into_iter()
+            .map(Result::unwrap)
+            .collect();
+        assert_eq!(got, ["a", "b", "c", "d", "", "e\u{fffd}", "", "f"]);
+        assert!(lines_of(b"").is_empty());
+        assert_eq!(lines_of(b"x\n").len(), 1);
+        // A byte order mark later on is text.
+        assert_eq!(
+            lines_of("a\n\u{feff}b".as_bytes())[1],
+            Ok("\u{feff}b".to_string())
+        );
+    }
+
+    /// A CR LF split across two reads of the stream is still one break.
+    #[test]
+    fn a_break_split_between_reads_is_one_break() {
+        let reader = io::BufReader::with_capacity(2, &b"ab\r\ncd"[..]);
+        let got: Vec<String> = Lines::new(reader, "monitor script", "standard input")
+            .map(Result::unwrap)
+            .collect();
+        assert_eq!(got, ["ab", "cd"]);
+    }
+
+    /// A line over the limit ends the stream with its line number, having read little more
+    /// than the limit: an endless device stops at once.
+    #[test]
+    fn a_line_over_the_limit_ends_the_stream() {
+        let mut input = b"ok\n".to_vec();
+        input.extend(std::iter::repeat_n(b'x', LINE_LIMIT + 1));
+        input.extend(b"\nnever\n");
+        let got = lines_of(&input);
+        assert_eq!(got.len(), 2, "the stream ends after the error");
+        assert_eq!(got[0], Ok("ok".to_string()));
+        assert!(
+            matches!(got[1], Err(FileError::LineTooLong { line: 2, .. })),
+            "{:?}",
+            got[1]
+        );
+        let exact = [vec![b'y'; LINE_LIMIT], b"\n".to_vec()].concat();
+        assert_eq!(
+            lines_of(&exact)[0].as_ref().map(String::len),
+            Ok(LINE_LIMIT)
+        );
+        #[cfg(target_os = "linux")]
+        {
+            let zero = io::BufReader::new(File::open("/dev/zero").unwrap());
+            let first = Lines::new(zero, "monitor script", "/dev/zero").next();
+            assert!(matches!(
+                first,
+                Some(Err(FileError::LineTooLong { line: 1, .. }))
+            ));
+        }
     }
 
     #[test]

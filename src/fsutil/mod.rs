@@ -27,7 +27,7 @@ mod resolve;
 mod write;
 
 pub use error::FileError;
-pub use input::{DATA_LIMIT, InputKind, SOURCE_LIMIT, read_text, text_of};
+pub use input::{DATA_LIMIT, InputKind, LINE_LIMIT, Lines, SOURCE_LIMIT, read_text, text_of};
 pub use resolve::{Destination, InputFile, OutputFile, check_outputs, check_rewritable, resolve};
 pub use write::{write, write_together, write_with};
 
