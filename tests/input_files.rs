@@ -308,3 +308,43 @@ fn a_monitor_script_with_an_endless_line_stops_at_the_cap() {
         text(&out)
     );
 }
+
+/// `rpl run`'s PROMPT answers come from standard input read as a file is: a CR alone ends an
+/// answer, and an endless line (`< /dev/zero`) is refused after 1 MiB instead of filling the
+/// memory: the PROMPT then has no input.
+#[test]
+fn prompt_answers_are_lines_of_any_break_and_capped() {
+    let dir = scratch("prompt");
+    let program = dir.join("p.rpl");
+    fs::write(
+        &program,
+        ".PROGRAM p()\n    PROMPT \"n? \", n\n    TYPE n * 2\n    PROMPT \"m? \", m\n    TYPE m\n.END\n",
+    )
+    .unwrap();
+    let out = rpl_with_bytes(&["run", s(&program)], b"21\r5\r");
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    assert!(
+        text(&out).starts_with("n? 21\n42\nm? 5\n5\n"),
+        "{}",
+        text(&out)
+    );
+    #[cfg(target_os = "linux")]
+    {
+        let out = Command::new(env!("CARGO_BIN_EXE_rpl"))
+            .args(["run", s(&program)])
+            .stdin(fs::File::open("/dev/zero").unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+        assert!(
+            text(&out).contains("rpl::file::line_too_long"),
+            "{}",
+            text(&out)
+        );
+        assert!(
+            text(&out).contains("rpl::runtime::no_input"),
+            "{}",
+            text(&out)
+        );
+    }
+}

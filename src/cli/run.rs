@@ -6,7 +6,7 @@
 //! trace or events file that cannot be written (refused before the run: an input, the other
 //! output, read-only, no such directory; or failed after it).
 
-use std::io::{BufRead, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 use super::{Status, eprint_diagnostic, files};
@@ -78,6 +78,9 @@ pub enum ServoArg {
 /// TYPE on stdout (on stderr when an output goes to stdout), PROMPT from stdin.
 struct Terminal {
     to_stderr: bool,
+    /// Standard input's lines as a file's are read ([`crate::fsutil::Lines`]: any line break,
+    /// bad bytes as U+FFFD, at most 1 MiB a line, so `< /dev/zero` does not fill the memory).
+    input: crate::fsutil::Lines<std::io::StdinLock<'static>>,
 }
 
 impl Host for Terminal {
@@ -88,19 +91,24 @@ impl Host for Terminal {
     fn prompt(&mut self, text: &str) -> Option<String> {
         say(self.to_stderr, format_args!("{text}"));
         let _ = std::io::stdout().flush();
-        let mut answer = String::new();
-        let read = std::io::stdin().lock().read_line(&mut answer);
+        let answer = match self.input.next() {
+            Some(Ok(answer)) => Some(answer),
+            // The end of the input: the PROMPT gets no answer.
+            None => None,
+            Some(Err(err)) => {
+                say(self.to_stderr, format_args!("\n"));
+                super::eprint_diagnostic(&err);
+                return None;
+            }
+        };
         // Piped input is not echoed by a terminal: echo it, so the transcript reads as typed.
         if !std::io::stdin().is_terminal() {
             say(
                 self.to_stderr,
-                format_args!("{}\n", answer.trim_end_matches(['\r', '\n'])),
+                format_args!("{}\n", answer.as_deref().unwrap_or("")),
             );
         }
-        match read {
-            Ok(0) | Err(_) => None,
-            Ok(_) => Some(answer),
-        }
+        answer
     }
 }
 
@@ -202,7 +210,14 @@ pub fn run(args: Args) -> Status {
         eprint_diagnostic(&err);
         return Status::BadInput;
     }
-    let mut host = Terminal { to_stderr };
+    let mut host = Terminal {
+        to_stderr,
+        input: crate::fsutil::Lines::new(
+            std::io::stdin().lock(),
+            "PROMPT answers",
+            "standard input",
+        ),
+    };
     let outcome = loop {
         match engine.run_to_end(&mut host, args.max_steps) {
             RunOutcome::Paused { line } => {

@@ -40,7 +40,7 @@ pub enum FileError {
     #[diagnostic(
         code(rpl::file::line_too_long),
         help(
-            "commands are read one line at a time, each up to 1 MiB: is this the right input? Nothing after it was read"
+            "standard input is read one line at a time, each line up to 1 MiB: is this the right input? Nothing after it was read"
         )
     )]
     LineTooLong {
