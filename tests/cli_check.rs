@@ -261,6 +261,48 @@ fn perturb_finds_a_motion_that_needs_a_perfect_calibration() {
 }
 
 #[test]
+fn the_files_after_perturb_are_files_not_frames() {
+    // Two files after `--perturb`'s frames: both checked, neither taken for a frame.
+    let edge = temp_file(
+        "edge_after.rpl",
+        ".PROGRAM edge()\n    MOVE TRANS(859, 150, 600, 0, 90, 0)\n.END\n",
+    );
+    let safe = temp_file(
+        "safe_after.rpl",
+        ".PROGRAM safe()\n    MOVE TRANS(500, 0, 300, 0, 180, 0)\n.END\n",
+    );
+    let (code, stdout, stderr) = rpl(
+        &[
+            "check",
+            "--samples",
+            "6",
+            "--format",
+            "json",
+            "--perturb",
+            "base=5mm",
+            "tool=0mm",
+            &edge,
+            &safe,
+        ],
+        None,
+    );
+    assert_eq!(code, 1, "{stderr}");
+    let document: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let files = document["files"].as_array().unwrap();
+    assert_eq!(files.len(), 2, "{document:#}");
+    let robust = |i: usize| {
+        files[i]["perturb"]["motions"].as_array().unwrap()[0]["clean_samples"]
+            .as_u64()
+            .unwrap()
+    };
+    assert!(robust(0) < 6);
+    assert_eq!(robust(1), 6);
+    // Only frames and no file: bad usage.
+    let (code, _, stderr) = rpl(&["check", "--perturb", "base=5mm"], None);
+    assert_eq!(code, 2, "{stderr}");
+}
+
+#[test]
 fn configs_all_reports_which_configuration_sets_run_clean() {
     // (500, 0, 300) pointing down is reachable only righty, above, flip.
     let file = temp_file(

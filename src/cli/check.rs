@@ -50,7 +50,7 @@ pub enum Configs {
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Module files to check (`.rpl`, or `.v2` in V+ module format)
-    #[arg(required = true)]
+    #[arg(required_unless_present = "perturb")]
     pub files: Vec<PathBuf>,
     /// The program to dry-run in each file (default: the first one)
     #[arg(long)]
@@ -72,8 +72,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
     /// Repeat the dry run with the tool and base frames off by these bounds, e.g.
-    /// `--perturb tool=2mm,1deg base=5mm,0.5deg` (it takes every word up to the next option:
-    /// give the files before it, or end its words with `--`)
+    /// `--perturb tool=2mm,1deg base=5mm,0.5deg` (its words are those with `=`; the words
+    /// after them are files)
     #[arg(long, num_args = 1.., value_name = "FRAME=BOUNDS")]
     pub perturb: Vec<String>,
     /// How many perturbed dry runs (with --perturb)
@@ -97,7 +97,20 @@ struct Setup {
     color: Option<bool>,
 }
 
-pub fn run(args: Args) -> Status {
+pub fn run(mut args: Args) -> Status {
+    // clap gives `--perturb` every word up to the next option; the words without `=` are not
+    // frames but the files that follow it (`rpl check --perturb tool=2mm a.rpl b.rpl`).
+    let (frames, files): (Vec<String>, Vec<String>) = std::mem::take(&mut args.perturb)
+        .into_iter()
+        .partition(|word| word.contains('='));
+    args.perturb = frames;
+    args.files.extend(files.into_iter().map(PathBuf::from));
+    if args.files.is_empty() {
+        eprintln!(
+            "rpl check: no file to check\n  help: rpl check FILE... [--perturb tool=2mm,1deg]"
+        );
+        return Status::BadInput;
+    }
     let robot = match load_robot(&args.robot) {
         Ok(robot) => robot,
         Err(err) => {
