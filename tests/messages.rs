@@ -120,10 +120,20 @@ fn no_debug_formatting_in_user_facing_code() {
                 continue;
             }
             let source = fs::read_to_string(&path).unwrap();
+            // A `Debug` implementation is where Debug formatting belongs (it is what `{:?}`
+            // calls, never a message); its block ends at the first `}` in column 0.
+            let mut in_debug_impl = false;
             for (number, line) in source.lines().enumerate() {
                 // Test modules come last in a file.
                 if line.trim_start().starts_with("#[cfg(test)]") {
                     break;
+                }
+                if line.starts_with("impl") && line.contains("Debug for ") {
+                    in_debug_impl = true;
+                }
+                if in_debug_impl {
+                    in_debug_impl = !line.starts_with('}');
+                    continue;
                 }
                 let exempt = [
                     "assert",
