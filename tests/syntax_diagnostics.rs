@@ -75,7 +75,7 @@ cases! {
     invalid_character: program("    x = 3 @ 4") => ["invalid_character", "trailing_tokens"];
     unterminated_string: program("    TYPE \"hello") => ["unterminated_string"];
     unknown_function: program("    x = SINN(30)") => ["unknown_function"];
-    unsupported_function: program("    IF STATE(1) THEN 10") => ["unsupported_function"];
+    unsupported_function: program("    IF PENDANT(1) THEN 10") => ["unsupported_function"];
     unsupported_statement_warning: program("    ATTACH ()\n    MOVE a") => ["unsupported_statement"];
     movec_missing_target: program("    MOVEC via") => ["operand_count"];
     drive_extra_operand: program("    DRIVE 1, 20, 50, 7") => ["operand_count"];
@@ -99,5 +99,5 @@ cases! {
     statement_cannot_start_with_operator: program("    + x") => ["expected_statement"];
     blocks_nested_too_deep: program(&format!("{}    MOVE a\n{}", "    IF a THEN\n".repeat(65), "    END\n".repeat(65))) => ["nesting_too_deep"];
     expression_nested_too_deep: program(&format!("    x = {}1{}", "(".repeat(40), ")".repeat(40))) => ["nesting_too_deep"];
-    every_error_in_one_pass: program("    MOVE\n    x = (1 +\n    IF a = b THEN\n    END\n    SIGNAL\n    WAIT") => ["operand_count", "expected_expression", "assign_in_condition", "operand_count", "operand_count"];
+    every_error_in_one_pass: program("    MOVE\n    x = (1 +\n    IF a = b THEN\n    END\n    SIGNAL\n    DELAY") => ["operand_count", "expected_expression", "assign_in_condition", "operand_count", "operand_count"];
 }

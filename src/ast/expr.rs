@@ -16,6 +16,9 @@ pub struct Expr {
 pub enum ExprKind {
     /// A number literal (`12`, `-3.5` is `Neg(3.5)`, `1e-3`).
     Number(f64),
+    /// A V+ integer constant in another base (`^HFF`, `^B1010`, `^17`): its value and its text
+    /// as written, which the formatter keeps.
+    Radix { value: f64, text: String },
     /// A string literal, doubled quotes already turned into one quote.
     String(String),
     /// A named constant: `TRUE`, `FALSE`, `ON`, `OFF`, `PI`.

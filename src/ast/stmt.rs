@@ -250,8 +250,10 @@ pub enum StmtKind {
         rotation: Option<Expr>,
         modifiers: Vec<Modifier>,
     },
-    /// `ACCEL a [, d]`; either may be omitted (`ACCEL , 50`) and keeps its value.
+    /// `ACCEL [(profile)] a [, d]`; either may be omitted (`ACCEL , 50`) and keeps its value.
     Accel {
+        /// `(profile)` (V+: 0 square-wave acceleration, 1..8 defined smooth profiles).
+        profile: Option<Expr>,
         accel: Option<Expr>,
         decel: Option<Expr>,
     },
@@ -261,8 +263,13 @@ pub enum StmtKind {
     Tool { location: Expr },
     /// `BASE dx, dy, dz, rz` (any omitted) or `BASE loc` (one operand).
     Base { args: Vec<Option<Expr>> },
-    /// `COARSE [ALWAYS]` (`fine` false) / `FINE [ALWAYS]`.
-    Tolerance { fine: bool, always: bool },
+    /// `COARSE [tolerance] [ALWAYS]` (`fine` false) / `FINE [tolerance] [ALWAYS]`; the
+    /// tolerance is a percentage of the robot's standard one (V+).
+    Tolerance {
+        fine: bool,
+        tolerance: Option<Expr>,
+        always: bool,
+    },
 
     // ---- gripper ----
     /// `OPEN [w]`, `CLOSE [w]`, `OPENI [w]`, `CLOSEI [w]`, `RELAX`, `RELAXI`.
@@ -276,8 +283,8 @@ pub enum StmtKind {
     // ---- I/O and reactions ----
     /// `SIGNAL n, -m, ...`.
     Signal { signals: Vec<Expr> },
-    /// `WAIT cond`.
-    Wait { condition: Expr },
+    /// `WAIT cond`; a bare `WAIT` waits for the next system cycle (one control period).
+    Wait { condition: Option<Expr> },
     /// `REACT sig, prog [, pri]` (`immediate` false) / `REACTI` (true).
     React {
         signal: Expr,
@@ -301,8 +308,12 @@ pub enum StmtKind {
         else_body: Option<(ClauseLine, Vec<Stmt>)>,
         end: ClauseLine,
     },
-    /// `IF c THEN label`.
-    IfGoto { condition: Expr, target: LabelRef },
+    /// `IF c THEN label` (VAL), or V+'s `IF c GOTO label` (`goto` true).
+    IfGoto {
+        condition: Expr,
+        target: LabelRef,
+        goto: bool,
+    },
     /// `WHILE c DO ... END`.
     While {
         condition: Expr,
@@ -346,8 +357,12 @@ pub enum StmtKind {
     Return,
     /// `TYPE items`; an item may be empty (`TYPE`, `TYPE "a", , "b"`).
     Type { items: Vec<Option<Expr>> },
-    /// `PROMPT "text", var`.
-    Prompt { text: Expr, target: Target },
+    /// `PROMPT ["text"], var, ...`: one string variable, or real variables that take the
+    /// numbers of the answer in turn.
+    Prompt {
+        text: Option<Expr>,
+        targets: Vec<Target>,
+    },
     /// `PAUSE`.
     Pause,
     /// `HALT`.

@@ -426,10 +426,12 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             reads.extend(indices(t));
             writes.extend(t.name().map(|name| name.key.clone()));
         }
-        StmtKind::Prompt { text, target: t } => {
-            reads.push(text);
-            reads.extend(indices(t));
-            writes.extend(t.name().map(|name| name.key.clone()));
+        StmtKind::Prompt { text, targets } => {
+            reads.extend(text);
+            for t in targets {
+                reads.extend(indices(t));
+                writes.extend(t.name().map(|name| name.key.clone()));
+            }
         }
         StmtKind::Declare { names, .. } => {
             reads.extend(
@@ -465,13 +467,18 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             reads.push(speed);
             reads.extend(rotation);
         }
-        StmtKind::Accel { accel, decel } => reads.extend(accel.iter().chain(decel)),
+        StmtKind::Accel {
+            profile,
+            accel,
+            decel,
+        } => reads.extend(profile.iter().chain(accel).chain(decel)),
         StmtKind::Tool { location } => reads.push(location),
         StmtKind::Base { args } => reads.extend(args.iter().flatten()),
         StmtKind::Gripper { width, .. } => reads.extend(width),
         StmtKind::Grasp { min_width, .. } => reads.push(min_width),
         StmtKind::Signal { signals } => reads.extend(signals),
-        StmtKind::Wait { condition } | StmtKind::IfGoto { condition, .. } => reads.push(condition),
+        StmtKind::Wait { condition } => reads.extend(condition),
+        StmtKind::IfGoto { condition, .. } => reads.push(condition),
         StmtKind::React {
             signal, priority, ..
         } => {

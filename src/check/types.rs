@@ -145,7 +145,7 @@ fn name_type(name: &Name, env: &Env) -> Option<Ty> {
 /// The static type of an expression, when certain.
 pub(super) fn type_of(expr: &Expr, env: &Env) -> Option<Ty> {
     match &expr.kind {
-        ExprKind::Number(_) | ExprKind::Constant(_) => Some(Ty::Real),
+        ExprKind::Number(_) | ExprKind::Radix { .. } | ExprKind::Constant(_) => Some(Ty::Real),
         ExprKind::String(_) => Some(Ty::Str),
         ExprKind::Variable(name) | ExprKind::Element { array: name, .. } => name_type(name, env),
         ExprKind::WholeArray(_) | ExprKind::Error | ExprKind::Format(_) => None,
@@ -375,7 +375,14 @@ impl Checker<'_> {
                     self.require(rotation, Want::Real, "the rotation speed");
                 }
             }
-            StmtKind::Accel { accel, decel } => {
+            StmtKind::Accel {
+                profile,
+                accel,
+                decel,
+            } => {
+                if let Some(profile) = profile {
+                    self.require(profile, Want::Real, "the ACCEL profile");
+                }
                 for value in accel.iter().chain(decel) {
                     self.require(value, Want::Real, "an ACCEL percentage");
                 }
@@ -407,7 +414,13 @@ impl Checker<'_> {
                     self.require(signal, Want::Real, "a signal number");
                 }
             }
-            StmtKind::Wait { condition } => self.require(condition, Want::Real, "the condition"),
+            StmtKind::Wait {
+                condition: Some(condition),
+            } => self.require(condition, Want::Real, "the condition"),
+            StmtKind::Tolerance {
+                tolerance: Some(tolerance),
+                ..
+            } => self.require(tolerance, Want::Real, "the tolerance"),
             StmtKind::React {
                 signal, priority, ..
             } => {
@@ -459,9 +472,13 @@ impl Checker<'_> {
                 }
             }
             StmtKind::Type { items } => items.iter().flatten().for_each(|item| self.inner(item)),
-            StmtKind::Prompt { text, target } => {
-                self.require(text, Want::Str, "the PROMPT text");
-                self.target(target);
+            StmtKind::Prompt { text, targets } => {
+                if let Some(text) = text {
+                    self.require(text, Want::Str, "the PROMPT text");
+                }
+                for target in targets {
+                    self.target(target);
+                }
             }
             StmtKind::Fail {
                 message: Some(message),

@@ -53,6 +53,7 @@ pub fn list(items: &[Expr]) -> String {
 pub fn expr(expression: &Expr) -> String {
     match &expression.kind {
         ExprKind::Number(value) => number(*value),
+        ExprKind::Radix { text, .. } => text.clone(),
         ExprKind::String(value) => string_literal(value),
         ExprKind::Constant(constant) => constant_word(*constant).to_string(),
         ExprKind::Variable(variable) => name(variable).to_string(),

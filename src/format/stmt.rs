@@ -249,12 +249,21 @@ fn simple_stmt(kind: &StmtKind) -> String {
             }
             text
         }
-        StmtKind::Accel { accel, decel } => {
+        StmtKind::Accel {
+            profile,
+            accel,
+            decel,
+        } => {
             let mut operands = accel.as_ref().map(expr).unwrap_or_default();
             if let Some(decel) = decel {
                 operands = format!("{operands}, {}", expr(decel));
             }
-            keyword_then("ACCEL", operands)
+            match profile {
+                // The profile is an expression inside the parentheses: `(2)` is a Number node,
+                // `((n))` a Paren node, so printing it inside `( )` reads back the same.
+                Some(profile) => keyword_then(&format!("ACCEL ({})", expr(profile)), operands),
+                None => keyword_then("ACCEL", operands),
+            }
         }
         StmtKind::Config(config) => match config {
             Config::Lefty => "LEFTY",
@@ -267,12 +276,16 @@ fn simple_stmt(kind: &StmtKind) -> String {
         .to_string(),
         StmtKind::Tool { location } => format!("TOOL {}", expr(location)),
         StmtKind::Base { args } => keyword_then("BASE", optional_list(args)),
-        StmtKind::Tolerance { fine, always } => {
-            let word = if *fine { "FINE" } else { "COARSE" };
+        StmtKind::Tolerance {
+            fine,
+            tolerance,
+            always,
+        } => {
+            let word = optional(if *fine { "FINE" } else { "COARSE" }, tolerance);
             if *always {
                 format!("{word} ALWAYS")
             } else {
-                word.to_string()
+                word
             }
         }
         StmtKind::Gripper { op, width } => {
@@ -291,7 +304,7 @@ fn simple_stmt(kind: &StmtKind) -> String {
             None => format!("GRASP {}", expr(min_width)),
         },
         StmtKind::Signal { signals } => keyword_then("SIGNAL", list(signals)),
-        StmtKind::Wait { condition } => format!("WAIT {}", expr(condition)),
+        StmtKind::Wait { condition } => optional("WAIT", condition),
         StmtKind::React {
             signal,
             program,
@@ -308,8 +321,13 @@ fn simple_stmt(kind: &StmtKind) -> String {
         StmtKind::Ignore { signal } => format!("IGNORE {}", expr(signal)),
         StmtKind::ReactE { program } => format!("REACTE {}", name(program)),
         StmtKind::Lock { priority } => format!("LOCK {}", expr(priority)),
-        StmtKind::IfGoto { condition, target } => {
-            format!("IF {} THEN {}", expr(condition), target.value)
+        StmtKind::IfGoto {
+            condition,
+            target,
+            goto,
+        } => {
+            let word = if *goto { "GOTO" } else { "THEN" };
+            format!("IF {} {word} {}", expr(condition), target.value)
         }
         StmtKind::Goto { target } => format!("GOTO {}", target.value),
         StmtKind::Call {
@@ -325,7 +343,13 @@ fn simple_stmt(kind: &StmtKind) -> String {
         }
         StmtKind::Return => "RETURN".to_string(),
         StmtKind::Type { items } => keyword_then("TYPE", optional_list(items)),
-        StmtKind::Prompt { text, target: t } => format!("PROMPT {}, {}", expr(text), target(t)),
+        StmtKind::Prompt { text, targets } => {
+            let variables: Vec<String> = targets.iter().map(target).collect();
+            match text {
+                Some(text) => format!("PROMPT {}, {}", expr(text), variables.join(", ")),
+                None => format!("PROMPT , {}", variables.join(", ")),
+            }
+        }
         StmtKind::Pause => "PAUSE".to_string(),
         StmtKind::Halt => "HALT".to_string(),
         StmtKind::Stop => "STOP".to_string(),

@@ -197,7 +197,9 @@ impl Compiler<'_> {
                     }
                 }
             }
-            StmtKind::IfGoto { condition, target } => {
+            StmtKind::IfGoto {
+                condition, target, ..
+            } => {
                 self.emit(
                     Op::JumpIfLabel {
                         condition: condition.clone(),

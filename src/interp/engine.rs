@@ -656,7 +656,7 @@ impl Engine {
                     StmtKind::Motion { .. }
                         | StmtKind::Break
                         | StmtKind::Delay { .. }
-                        | StmtKind::Wait { .. }
+                        | StmtKind::Wait { condition: Some(_) }
                         | StmtKind::Grasp { .. }
                         | StmtKind::Tool { .. }
                         | StmtKind::Base { .. }

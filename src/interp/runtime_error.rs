@@ -175,6 +175,19 @@ pub enum RuntimeErrorKind {
     )]
     NoInput,
 
+    /// A PROMPT answer that is not a number where real variables take the numbers.
+    #[error("the answer `{text}` is not a number")]
+    #[diagnostic(
+        code(rpl::runtime::bad_input),
+        help(
+            "PROMPT with real variables reads numbers separated by spaces or commas; read a string variable to take any text"
+        )
+    )]
+    BadInput {
+        /// The field that is not a number.
+        text: String,
+    },
+
     /// A statement RPL does not execute.
     #[error("{keyword} is not supported by RPL")]
     #[diagnostic(

@@ -8,7 +8,7 @@ mod keyword;
 mod token;
 
 pub use keyword::Kw;
-pub use token::{Token, Word};
+pub use token::{Token, Word, radix_value};
 
 use logos::Logos;
 
@@ -27,6 +27,24 @@ pub fn lex(source: &str) -> Vec<Spanned<'_>> {
         let range = lexer.span();
         let token = match result {
             Ok(Token::Str(raw)) if !token::string_is_closed(raw) => Token::UnterminatedStr(raw),
+            Ok(Token::Radix(text))
+                if tokens
+                    .last()
+                    .is_some_and(|(previous, _): &Spanned<'_>| previous.ends_operand()) =>
+            {
+                // `x^2`: after an operand `^` is the power operator; what follows it is lexed
+                // on its own.
+                tokens.push((Token::Caret, Span::new(range.start, range.start + 1)));
+                let rest = &text[1..];
+                let offset = range.start + 1;
+                let mut sub = Token::lexer(rest);
+                while let Some(result) = sub.next() {
+                    let inner = sub.span();
+                    let token = result.unwrap_or(Token::Error);
+                    tokens.push((token, Span::new(offset + inner.start, offset + inner.end)));
+                }
+                continue;
+            }
             Ok(token) => token,
             Err(()) => Token::Error,
         };
@@ -148,6 +166,55 @@ mod tests {
         assert_eq!(
             kinds("BREAK\x0C\x1A @"),
             vec![Token::Word(Word::Kw(Kw::Break)), Token::Error]
+        );
+    }
+
+    #[test]
+    fn radix_constants_where_an_operand_starts_and_power_after_one() {
+        assert_eq!(
+            kinds("x = ^HFF BAND ^B1010 + ^17 - ^H-23FF"),
+            vec![
+                Token::Word(Word::Name("x")),
+                Token::Assign,
+                Token::Radix("^HFF"),
+                Token::Word(Word::Kw(Kw::Band)),
+                Token::Radix("^B1010"),
+                Token::Plus,
+                Token::Radix("^17"),
+                Token::Minus,
+                Token::Radix("^H-23FF"),
+            ]
+        );
+        assert_eq!(
+            kinds("2^3 + x^2 + (a)^-1"),
+            vec![
+                Token::Number("2"),
+                Token::Caret,
+                Token::Number("3"),
+                Token::Plus,
+                Token::Word(Word::Name("x")),
+                Token::Caret,
+                Token::Number("2"),
+                Token::Plus,
+                Token::LParen,
+                Token::Word(Word::Name("a")),
+                Token::RParen,
+                Token::Caret,
+                Token::Minus,
+                Token::Number("1"),
+            ]
+        );
+        // The V+ manual's examples: ^HF = ^B1111 = ^O17 = 15; ^H-23FF; ^346 (octal).
+        for text in ["^HF", "^B1111", "^O17", "^17"] {
+            assert_eq!(radix_value(text), Some(15.0), "{text}");
+        }
+        assert_eq!(radix_value("^H-23FF"), Some(-9215.0));
+        assert_eq!(radix_value("^346"), Some(230.0));
+        assert_eq!(radix_value("^HFFFFFFFFFFFFFFFFF"), None);
+        // The lexer takes at most 13 hexadecimal digits (52 bits) into one constant.
+        assert_eq!(
+            kinds("^H12345678901234")[0],
+            Token::Radix("^H1234567890123")
         );
     }
 

@@ -25,6 +25,15 @@ pub enum Token<'src> {
     #[regex(r"[0-9]+(\.[0-9]*)?([eE][+-]?[0-9]+)?", |lex| lex.slice())]
     #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?", |lex| lex.slice())]
     Number(&'src str),
+    /// A V+ integer constant in another base, as written: `^HFF` (hexadecimal), `^B1010`
+    /// (binary), `^346` or `^O17` (octal); a `-` may follow the letter (`^H-23FF`); at most 53
+    /// bits of digits (more digits are a separate token, reported by the parser). Only where
+    /// an operand starts: after an operand, `^` is the power operator ([`super::lex`] splits
+    /// such a match back into `^` and what follows).
+    #[regex(r"\^[Hh]-?[0-9A-Fa-f]{1,13}", |lex| lex.slice())]
+    #[regex(r"\^[Bb]-?[01]{1,53}", |lex| lex.slice())]
+    #[regex(r"\^[Oo]?-?[0-7]{1,17}", |lex| lex.slice())]
+    Radix(&'src str),
     /// A string literal as written, quotes included (`""` inside stands for one quote).
     // Scanned by hand: the equivalent regex makes logos' generated code recurse once per `""`
     // in debug builds, which overflows the stack on long runs of quotes.
@@ -152,7 +161,48 @@ fn classify(word: &str) -> Word<'_> {
     }
 }
 
+/// The value of a radix constant token (`^HFF` = 255, `^B-101` = -5, `^17` = 15); `None` when
+/// it does not fit in 53 bits (the lexer's digit limits, 13 hexadecimal, 53 binary and 17 octal
+/// digits, keep every token within that; an f64 holds such an integer exactly).
+pub fn radix_value(text: &str) -> Option<f64> {
+    let body = text.strip_prefix('^')?;
+    let (radix, digits) = match body.as_bytes().first()? {
+        b'H' | b'h' => (16, &body[1..]),
+        b'B' | b'b' => (2, &body[1..]),
+        b'O' | b'o' => (8, &body[1..]),
+        _ => (8, body),
+    };
+    let (negative, digits) = match digits.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, digits),
+    };
+    let magnitude = u64::from_str_radix(digits, radix).ok()?;
+    if magnitude > 1 << 53 {
+        return None;
+    }
+    let value = magnitude as f64;
+    Some(if negative { -value } else { value })
+}
+
 impl Token<'_> {
+    /// True for tokens that end an operand: after one, `^` is the power operator.
+    pub fn ends_operand(&self) -> bool {
+        matches!(
+            self,
+            Token::Word(Word::Name(_))
+                | Token::Word(Word::Kw(
+                    Kw::True | Kw::False | Kw::On | Kw::Off | Kw::Pi | Kw::Here | Kw::Null
+                ))
+                | Token::Number(_)
+                | Token::Radix(_)
+                | Token::Str(_)
+                | Token::StringName(_)
+                | Token::PointName(_)
+                | Token::RParen
+                | Token::RBracket
+        )
+    }
+
     /// The keyword this token is, if any.
     pub fn keyword(&self) -> Option<Kw> {
         match self {
@@ -169,7 +219,7 @@ impl fmt::Display for Token<'_> {
             Token::Word(Word::Name(name)) => write!(f, "name `{name}`"),
             Token::StringName(name) => write!(f, "string name `{name}`"),
             Token::PointName(name) => write!(f, "precision point `{name}`"),
-            Token::Number(text) => write!(f, "number `{text}`"),
+            Token::Number(text) | Token::Radix(text) => write!(f, "number `{text}`"),
             Token::Str(_) => f.write_str("a string"),
             Token::UnterminatedStr(_) => f.write_str("an unterminated string"),
             Token::Directive(text) => write!(f, "`{text}`"),

@@ -80,6 +80,7 @@ builtins! {
     Len => "LEN", 1, Some(1), "`LEN($s)`";
     Mid => "$MID", 3, Some(3), "`$MID($s, i, n)`";
     Val => "VAL", 1, Some(1), "`VAL($s)`";
+    Accel => "ACCEL", 1, Some(1), "`ACCEL(select)`: 0 profile, 1 acceleration, 2 deceleration, 3 and 4 their maxima (percent)";
 }
 
 /// V+ functions a pasted program may use that RPL does not provide.
@@ -103,6 +104,12 @@ pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
     "$TRUNCATE",
     "ID",
     "PRIORITY",
+    "LNGB",
+    "FLTB",
+    "DBLB",
+    "$DBLB",
+    "PENDANT",
+    "GET.EVENT",
 ];
 
 impl Builtin {

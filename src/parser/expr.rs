@@ -165,9 +165,12 @@ fn unknown_function(function: &Name) -> SyntaxError {
             Code::UnsupportedFunction,
             format!("V+ function `{}` is not supported by RPL", function.text),
             function.span,
-            "not available in RPL",
+            "recognised, not available",
         )
-        .with_help("see the list of built-in functions in the language reference")
+        .warning()
+        .with_help(
+            "the program loads; evaluating this call stops the run with rpl::runtime::unsupported",
+        )
     } else {
         let suggestion =
             super::recovery::nearest(&upper, Builtin::ALL.iter().map(|builtin| builtin.name()));
@@ -225,6 +228,11 @@ pub(crate) fn expr<'t, 'src: 't, I: TokenInput<'t, 'src>, E: Ext<'t, 'src, I>>()
 
         let literal = select! {
             Token::Number(text) => ExprKind::Number(number_value(text)),
+            // The lexer's digit limits keep every radix constant within 53 bits.
+            Token::Radix(text) => ExprKind::Radix {
+                value: crate::lexer::radix_value(text).unwrap_or(0.0),
+                text: text.to_ascii_uppercase(),
+            },
             Token::Str(raw) => ExprKind::String(string_value(raw)),
             Token::Word(Word::Kw(Kw::True)) => ExprKind::Constant(Constant::True),
             Token::Word(Word::Kw(Kw::False)) => ExprKind::Constant(Constant::False),
@@ -243,6 +251,7 @@ pub(crate) fn expr<'t, 'src: 't, I: TokenInput<'t, 'src>, E: Ext<'t, 'src, I>>()
         .then(args.clone().or_not());
         let keyword_function = select! {
             Token::Word(Word::Kw(Kw::Speed)) = e => Name::new("SPEED", e.span()),
+            Token::Word(Word::Kw(Kw::Accel)) = e => Name::new("ACCEL", e.span()),
             Token::Word(Word::Kw(Kw::Mod)) = e => Name::new("MOD", e.span()),
         }
         .then(args.clone().map(Some));

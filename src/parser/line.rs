@@ -27,6 +27,9 @@ pub(crate) struct Operands {
 /// `CALL` operands: the program and the argument list when parentheses are written.
 pub(crate) type CallOperands = (Name, Option<Vec<Option<Expr>>>);
 
+/// `IF` operands: the condition, whether the word was GOTO, and the label token.
+pub(crate) type IfOperands = (Expr, bool, Option<(Span, String)>);
+
 /// `FOR` operands.
 pub(crate) type ForOperands = (Expr, Expr, Expr, Option<Expr>);
 
@@ -52,8 +55,9 @@ pub(crate) struct ParserSet<'t, 'src: 't, E: ParserExtra<'t, In<'t, 'src>>> {
     pub expr: LineParser<'t, 'src, Expr, E>,
     /// [`Operands`].
     pub operands: LineParser<'t, 'src, Operands, E>,
-    /// `IF c THEN [label]`: the condition and the label token.
-    pub if_then: LineParser<'t, 'src, (Expr, Option<(Span, String)>), E>,
+    /// `IF c THEN [label]` or `IF c GOTO label`: the condition, whether the word was GOTO,
+    /// and the label token.
+    pub if_then: LineParser<'t, 'src, IfOperands, E>,
     /// `WHILE c DO`.
     pub while_do: LineParser<'t, 'src, Expr, E>,
     /// `FOR v = a TO b [STEP s]`.
@@ -137,9 +141,10 @@ macro_rules! build_set {
         );
         let if_then = expr
             .clone()
-            .then_ignore(kw(Kw::Then))
+            .then(choice((kw(Kw::Then).to(false), kw(Kw::Goto).to(true))))
             .then(label_token.or_not())
-            .then_ignore(end());
+            .then_ignore(end())
+            .map(|((condition, goto), label)| (condition, goto, label));
         let while_do = expr.clone().then_ignore(kw(Kw::Do)).then_ignore(end());
         let for_to = expr
             .clone()

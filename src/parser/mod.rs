@@ -39,7 +39,7 @@ pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
 pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
-pub use stmt::UNSUPPORTED_STATEMENTS;
+pub use stmt::{IGNORED_STATEMENTS, UNSUPPORTED_STATEMENTS};
 
 /// Nearest-name suggestions, shared with the static checks (`crate::check`).
 pub use recovery::nearest;

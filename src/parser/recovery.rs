@@ -93,6 +93,7 @@ pub fn expression_depth(tokens: &[(Token<'_>, crate::ast::Span)]) -> (usize, usi
             }
             Token::Minus | Token::Word(Word::Kw(Kw::Not)) if operand_expected => recursing += 1,
             Token::Number(_)
+            | Token::Radix(_)
             | Token::Str(_)
             | Token::StringName(_)
             | Token::PointName(_)

@@ -154,8 +154,14 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 }
             }
             Kw::Accel => {
-                ops.count(1, 2, "ACCEL accel [, decel]");
+                // `ACCEL (profile)` alone has no operand left; `ACCEL` alone is an error.
+                if self.accel_profile.is_none() {
+                    ops.count(1, 2, "ACCEL [(profile)] accel [, decel]");
+                } else {
+                    ops.count(0, 2, "ACCEL [(profile)] accel [, decel]");
+                }
                 S::Accel {
+                    profile: self.accel_profile.take(),
                     accel: ops.optional(0),
                     decel: ops.optional(1),
                 }
@@ -184,9 +190,10 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 }
             }
             Kw::Coarse | Kw::Fine => {
-                ops.count(0, 0, "COARSE [ALWAYS]");
+                ops.count(0, 1, "COARSE [tolerance] [ALWAYS]");
                 S::Tolerance {
                     fine: keyword == Kw::Fine,
+                    tolerance: ops.optional(0),
                     always: modifiers
                         .iter()
                         .any(|(modifier, _)| *modifier == Modifier::Always),
@@ -230,9 +237,9 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 }
             }
             Kw::Wait => {
-                ops.count(1, 1, "WAIT condition");
+                ops.count(0, 1, "WAIT [condition]");
                 S::Wait {
-                    condition: ops.required(0),
+                    condition: ops.optional(0),
                 }
             }
             Kw::React | Kw::ReactI => {
@@ -277,13 +284,30 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 items: ops.take_all(),
             },
             Kw::Prompt => {
-                ops.count(2, 2, "PROMPT \"text\", variable");
-                let text = ops.required(0);
-                let variable = ops.required(1);
-                S::Prompt {
-                    text,
-                    target: self.target(variable, false),
+                ops.count(2, usize::MAX, "PROMPT [\"text\"], variable, ...");
+                let text = ops.optional(0);
+                let count = ops.args.len();
+                let variables: Vec<Expr> = (1..count).map(|index| ops.required(index)).collect();
+                let targets: Vec<Target> = variables
+                    .into_iter()
+                    .map(|variable| self.target(variable, false))
+                    .collect();
+                if targets.len() > 1
+                    && let Some(string) = targets.iter().find(|target| {
+                        target.name().map(|n| n.sigil) == Some(crate::ast::Sigil::String)
+                    })
+                {
+                    self.errors.push(
+                        SyntaxError::new(
+                            Code::InvalidOperand,
+                            "a string variable must be PROMPT's only variable",
+                            string.span,
+                            "in a list of variables",
+                        )
+                        .with_help("PROMPT reads either one string variable (the whole line) or real variables (one number each)"),
+                    );
                 }
+                S::Prompt { text, targets }
             }
             Kw::Here => {
                 ops.count(1, 1, "HERE location");

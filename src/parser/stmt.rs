@@ -59,6 +59,22 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
     "PROCEED",
     "RETRY",
     "DURATION",
+    "FOPENA",
+    "FOPENR",
+    "FOPENW",
+    "FOPEND",
+    "FCMND",
+    "FDELETE",
+    "FSEEK",
+    "CALIBRATE",
+];
+
+/// The statements of [`UNSUPPORTED_STATEMENTS`] that change nothing in the simulation: running
+/// one does nothing (the loader has warned). Every other unsupported statement stops the run
+/// with `rpl::runtime::unsupported`, because the program depends on its effect.
+pub const IGNORED_STATEMENTS: &[&str] = &[
+    "ATTACH", "DETACH", "SELECT", "ENABLE", "DISABLE", "CPON", "CPOFF", "NONULL", "NULL", "SINGLE",
+    "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG",
 ];
 
 /// What a line holds, before blocks are assembled.
@@ -180,6 +196,8 @@ pub(crate) fn parse_line<'t, 'src: 't>(
         errors,
         end_of_line: Span::at(span.end),
         head,
+        accel_profile: None,
+        source,
     };
     line.kind = match first {
         Token::Word(Word::Kw(keyword)) => builder.keyword(keyword, &rest[1..]),
@@ -206,6 +224,10 @@ pub(super) struct Builder<'a, 't, 'src> {
     pub(super) errors: &'a mut Vec<SyntaxError>,
     pub(super) end_of_line: Span,
     pub(super) head: Span,
+    /// `ACCEL (profile)`: the profile operand, read before the other operands.
+    pub(super) accel_profile: Option<Expr>,
+    /// The module's text (for statements kept as written).
+    pub(super) source: &'src str,
 }
 
 fn error_kind() -> LineKind {
@@ -301,6 +323,10 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             }
             _ => {}
         }
+        if keyword == Kw::Null {
+            // V+'s NULL instruction (wait for servo nulling), not the NULL transformation.
+            return self.unsupported_statement("NULL", rest);
+        }
         if !keyword.starts_statement() {
             self.errors.push(
                 SyntaxError::new(
@@ -313,6 +339,11 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             );
             return error_kind();
         }
+        let rest = if keyword == Kw::Accel {
+            self.accel_profile_operand(rest)
+        } else {
+            rest
+        };
         // Every other statement has the generic operand shape.
         let (output, errors) =
             run_line!(self.parsers, operands, rest, self.end_of_line, self.errors);
@@ -321,6 +352,106 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             return error_kind();
         };
         LineKind::Simple(self.simple(keyword, operands))
+    }
+
+    /// A V+ statement RPL recognises but does not execute: kept as written, with a warning.
+    fn unsupported(&mut self, word: &str, text: String) -> LineKind {
+        let upper = word.to_ascii_uppercase();
+        let ignored = IGNORED_STATEMENTS.contains(&upper.as_str());
+        let (label, help) = if ignored {
+            (
+                "recognised, no effect in the simulation",
+                "the line is kept and does nothing when it runs",
+            )
+        } else {
+            (
+                "recognised, not executed",
+                "the program loads; executing this line stops the run with rpl::runtime::unsupported",
+            )
+        };
+        self.errors.push(
+            SyntaxError::new(
+                Code::UnsupportedStatement,
+                format!("V+ statement `{upper}` is not executed by RPL"),
+                self.head,
+                label,
+            )
+            .warning()
+            .with_help(help),
+        );
+        LineKind::Simple(StmtKind::Unsupported {
+            keyword: Name::new(word, self.head),
+            text,
+        })
+    }
+
+    /// [`Builder::unsupported`] for a keyword token: the rest of the line kept as written.
+    fn unsupported_statement(&mut self, word: &str, rest: &[(Token<'src>, Span)]) -> LineKind {
+        let text = match (rest.first(), rest.last()) {
+            (Some((_, first)), Some((_, last))) => first.to(*last).text(self.source).to_string(),
+            _ => String::new(),
+        };
+        self.unsupported(word, text)
+    }
+
+    /// V+'s `ACCEL (profile) accel, decel`: a parenthesis right after ACCEL whose closing `)`
+    /// ends the line or is followed by an operand (not by `,` or an operator) holds the
+    /// profile. It is parsed into `accel_profile`; the tokens after it are returned.
+    fn accel_profile_operand(
+        &mut self,
+        rest: &'t [(Token<'src>, Span)],
+    ) -> &'t [(Token<'src>, Span)] {
+        if rest.first().map(|(token, _)| *token) != Some(Token::LParen) {
+            return rest;
+        }
+        let mut depth = 0usize;
+        let mut close = None;
+        for (index, (token, _)) in rest.iter().enumerate() {
+            match token {
+                Token::LParen => depth += 1,
+                Token::RParen => {
+                    depth -= 1;
+                    if depth == 0 {
+                        close = Some(index);
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        let Some(close) = close else {
+            return rest;
+        };
+        let starts_operand = match rest.get(close + 1).map(|(token, _)| *token) {
+            None => true,
+            Some(token) => matches!(
+                token,
+                Token::Number(_)
+                    | Token::Radix(_)
+                    | Token::Str(_)
+                    | Token::StringName(_)
+                    | Token::PointName(_)
+                    | Token::LParen
+                    | Token::Word(Word::Name(_))
+                    | Token::Word(Word::Kw(
+                        Kw::True | Kw::False | Kw::On | Kw::Off | Kw::Pi | Kw::Speed | Kw::Accel
+                    ))
+            ),
+        };
+        if !starts_operand {
+            return rest;
+        }
+        let inner = &rest[1..close];
+        let (output, errors) = run_line!(
+            self.parsers,
+            expr,
+            inner,
+            Span::at(rest[close].1.start),
+            self.errors
+        );
+        self.report_rich(errors);
+        self.accel_profile = Some(output.unwrap_or_else(|| error_expr(rest[0].1)));
+        &rest[close + 1..]
     }
 
     fn no_operands(&mut self, keyword: Kw, rest: &[(Token<'src>, Span)]) {
@@ -343,7 +474,7 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
         if output.is_none()
             && !rest
                 .iter()
-                .any(|(token, _)| *token == Token::Word(Word::Kw(Kw::Then)))
+                .any(|(token, _)| matches!(token, Token::Word(Word::Kw(Kw::Then | Kw::Goto))))
         {
             // The commonest mistake: a missing THEN. Say so directly.
             let at = rest
@@ -364,11 +495,25 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
         }
         self.report_rich(errors);
         match output {
-            Some((condition, None)) => LineKind::If(condition),
-            Some((condition, Some((span, text)))) => match text.parse::<u32>() {
+            Some((condition, false, None)) => LineKind::If(condition),
+            Some((_, true, None)) => {
+                self.errors.push(
+                    SyntaxError::new(
+                        Code::ExpectedToken,
+                        "expected a step label after `GOTO`",
+                        self.end_of_line,
+                        "expected a label here",
+                    )
+                    .with_secondary(self.head, "in this IF")
+                    .with_help("write `IF condition GOTO label`, the label an integer written at the start of a line"),
+                );
+                error_kind()
+            }
+            Some((condition, goto, Some((span, text)))) => match text.parse::<u32>() {
                 Ok(value) if value <= 65535 => LineKind::Simple(StmtKind::IfGoto {
                     condition,
                     target: LabelRef { value, span },
+                    goto,
                 }),
                 _ => {
                     self.errors.push(invalid_label_operand(&text, span));
@@ -435,20 +580,7 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 .unwrap_or("")
                 .trim()
                 .to_string();
-            self.errors.push(
-                SyntaxError::new(
-                    Code::UnsupportedStatement,
-                    format!("V+ statement `{upper}` is not executed by RPL"),
-                    self.head,
-                    "recognised, ignored",
-                )
-                .warning()
-                .with_help("the line is kept; remove it if the program depends on its effect"),
-            );
-            return LineKind::Simple(StmtKind::Unsupported {
-                keyword: Name::new(word, self.head),
-                text,
-            });
+            return self.unsupported(word, text);
         }
         if second == Some(Token::Eq) {
             let at = tokens[1].1;

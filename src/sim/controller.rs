@@ -101,6 +101,10 @@ pub struct MotionSettings {
     pub accel: f64,
     /// Deceleration, percent.
     pub decel: f64,
+    /// `ACCEL (profile)`: 0 is V+'s square-wave acceleration (the planner's trapezoidal
+    /// velocity); 1..8 are V+'s defined jerk-limited profiles, all planned with the smooth
+    /// quintic law (continuous acceleration). RPL starts at 0.
+    pub profile: i64,
     /// LEFTY, RIGHTY, ... for the next joint motion to a pose.
     pub config: ConfigRequest,
     /// FINE (true, the default) or COARSE, kept for the checker and the REPL; every motion
@@ -116,6 +120,7 @@ impl Default for MotionSettings {
             monitor_speed: 100.0,
             accel: 100.0,
             decel: 100.0,
+            profile: 0,
             config: ConfigRequest::default(),
             fine: true,
         }
@@ -574,6 +579,11 @@ impl Controller {
         };
         request.accel_percent = self.settings.accel;
         request.decel_percent = self.settings.decel;
+        request.profile = if self.settings.profile == 0 {
+            crate::trajectory::Profile::Trapezoid
+        } else {
+            crate::trajectory::Profile::Quintic
+        };
         request.config = self.settings.config;
         self.start_request(&request, line)?;
         self.settings.speed_once = None;

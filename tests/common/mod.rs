@@ -7,7 +7,7 @@ use rpl::ast::*;
 
 pub fn expr(e: &Expr) -> String {
     match &e.kind {
-        ExprKind::Number(value) => format!("{value}"),
+        ExprKind::Number(value) | ExprKind::Radix { value, .. } => format!("{value}"),
         ExprKind::String(text) => format!("{text:?}"),
         ExprKind::Constant(constant) => format!("{constant:?}").to_uppercase(),
         ExprKind::Variable(name) => name.text.clone(),
@@ -178,13 +178,35 @@ fn kind(k: &StmtKind) -> String {
             }
             text + ")"
         }
-        S::Accel { accel, decel } => format!("(ACCEL {} {})", optional(accel), optional(decel)),
+        S::Accel {
+            profile: None,
+            accel,
+            decel,
+        } => format!("(ACCEL {} {})", optional(accel), optional(decel)),
+        S::Accel {
+            profile: Some(profile),
+            accel,
+            decel,
+        } => format!(
+            "(ACCEL ({}) {} {})",
+            expr(profile),
+            optional(accel),
+            optional(decel)
+        ),
         S::Config(config) => format!("({config:?})").to_uppercase(),
         S::Tool { location } => format!("(TOOL {})", expr(location)),
         S::Base { args } => format!("(BASE {})", optional_list(args)),
-        S::Tolerance { fine, always } => format!(
-            "({}{})",
+        S::Tolerance {
+            fine,
+            tolerance,
+            always,
+        } => format!(
+            "({}{}{})",
             if *fine { "FINE" } else { "COARSE" },
+            tolerance
+                .as_ref()
+                .map(|t| format!(" {}", expr(t)))
+                .unwrap_or_default(),
             if *always { " ALWAYS" } else { "" }
         ),
         S::Gripper { op, width } => match width {
@@ -196,7 +218,10 @@ fn kind(k: &StmtKind) -> String {
             None => format!("(GRASP {})", expr(min_width)),
         },
         S::Signal { signals } => format!("(SIGNAL {})", list(signals.iter().map(expr))),
-        S::Wait { condition } => format!("(WAIT {})", expr(condition)),
+        S::Wait {
+            condition: Some(condition),
+        } => format!("(WAIT {})", expr(condition)),
+        S::Wait { condition: None } => "(WAIT)".to_string(),
         S::React {
             signal,
             program,
@@ -228,7 +253,9 @@ fn kind(k: &StmtKind) -> String {
             ),
             None => format!("(IF {} THEN [{}])", expr(condition), body(then_body)),
         },
-        S::IfGoto { condition, target } => {
+        S::IfGoto {
+            condition, target, ..
+        } => {
             format!("(IF {} GOTO {})", expr(condition), target.value)
         }
         S::While {
@@ -286,7 +313,11 @@ fn kind(k: &StmtKind) -> String {
         }
         S::Return => "(RETURN)".to_string(),
         S::Type { items } => format!("(TYPE {})", optional_list(items)),
-        S::Prompt { text, target: t } => format!("(PROMPT {} {})", expr(text), target(t)),
+        S::Prompt { text, targets } => format!(
+            "(PROMPT {} {})",
+            optional(text),
+            targets.iter().map(target).collect::<Vec<_>>().join(" ")
+        ),
         S::Pause => "(PAUSE)".to_string(),
         S::Halt => "(HALT)".to_string(),
         S::Stop => "(STOP)".to_string(),

@@ -104,7 +104,7 @@ fn binary_op(op: AstBinary) -> BinaryOp {
 }
 
 /// The span an error of the value layer belongs to: the operand or argument it names.
-fn place(err: ValueError, expr: &Expr) -> RuntimeError {
+pub(crate) fn place(err: ValueError, expr: &Expr) -> RuntimeError {
     let span = match (&expr.kind, err.argument()) {
         (ExprKind::Binary { lhs, rhs, .. }, Some(i)) => {
             if i == 0 {
@@ -125,7 +125,7 @@ impl Engine {
     /// Evaluates an expression in the current frame.
     pub fn eval(&mut self, expr: &Expr) -> Result<Value, RuntimeError> {
         match &expr.kind {
-            ExprKind::Number(x) => Ok(Value::Real(*x)),
+            ExprKind::Number(x) | ExprKind::Radix { value: x, .. } => Ok(Value::Real(*x)),
             ExprKind::String(s) => Ok(Value::Str(s.clone())),
             ExprKind::Constant(c) => Ok(Value::Real(match c {
                 Constant::True | Constant::On => -1.0,
@@ -210,14 +210,24 @@ impl Engine {
             }
             ExprKind::Call { function, args, .. } => {
                 // The table's look-up ignores case: no upper-case copy of the name.
-                let info = lookup(&function.text).ok_or_else(|| {
-                    RuntimeError::new(
+                let Some(info) = lookup(&function.text) else {
+                    let upper = function.text.to_ascii_uppercase();
+                    if crate::parser::UNSUPPORTED_FUNCTIONS.contains(&upper.as_str()) {
+                        // Loaded with a warning; the program depends on its value.
+                        return Err(RuntimeError::new(
+                            crate::interp::RuntimeErrorKind::Unsupported {
+                                keyword: format!("the V+ function {upper}"),
+                            },
+                            function.span,
+                        ));
+                    }
+                    return Err(RuntimeError::new(
                         ValueError::UnknownFunction {
                             name: function.text.clone(),
                         },
                         function.span,
-                    )
-                })?;
+                    ));
+                };
                 if info.kind == FunctionKind::Special {
                     return self.defined(args, expr);
                 }
@@ -230,6 +240,9 @@ impl Engine {
                 let mut values = Vec::with_capacity(args.len());
                 for arg in args {
                     values.push(self.eval(arg)?);
+                }
+                if info.kind == FunctionKind::System {
+                    return self.system_function(info, &values, expr);
                 }
                 let result = if info.kind == FunctionKind::Pure {
                     call_pure(info.name, &values, &mut self.rng)

@@ -3,6 +3,7 @@
 
 mod eval;
 mod motion;
+mod system;
 mod wait;
 
 use std::collections::HashMap;
@@ -18,16 +19,6 @@ use crate::interp::runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
 use crate::interp::scope::{Binding, Var, check_kind, new_var};
 use crate::interp::value::Value;
 use crate::sim::{EventKind, SignalKind, signal_kind};
-
-/// V+ statements that change nothing in the simulation, executed as no-ops (the loader has
-/// warned about them): the one program owns the one robot, as V+ task 0 does after its
-/// automatic ATTACH; there is no continuous-path blending or servo nulling to switch. Every
-/// other unsupported statement stops the run with `rpl::runtime::unsupported`, because the
-/// program depends on its effect.
-pub const IGNORED_STATEMENTS: &[&str] = &[
-    "ATTACH", "DETACH", "SELECT", "ENABLE", "DISABLE", "CPON", "CPOFF", "NONULL", "NULL", "SINGLE",
-    "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG",
-];
 
 fn bad_operand(what: impl Into<String>, help: impl Into<String>) -> RuntimeErrorKind {
     RuntimeErrorKind::BadOperand {
@@ -366,7 +357,15 @@ impl Engine {
                 }
                 Ok(Flow::Next)
             }
-            StmtKind::Wait { condition } => {
+            StmtKind::Wait { condition: None } => {
+                // V+: suspended until the next system cycle, here the next control period.
+                Ok(Flow::Wait(crate::interp::engine::Wait::Delay {
+                    until_tick: self.controller.ticks() + 1,
+                }))
+            }
+            StmtKind::Wait {
+                condition: Some(condition),
+            } => {
                 if self.condition(condition)? {
                     Ok(Flow::Next)
                 } else {
@@ -452,18 +451,43 @@ impl Engine {
                 }
                 Ok(Flow::Next)
             }
-            StmtKind::Prompt { text, target } => {
+            StmtKind::Prompt { text, targets } => {
                 // The question follows what a `TYPE /N, ...` left on the line.
-                let shown = std::mem::take(&mut self.type_pending) + &self.eval(text)?.to_string();
+                let question = match text {
+                    Some(text) => self.eval(text)?.to_string(),
+                    None => String::new(),
+                };
+                let shown = std::mem::take(&mut self.type_pending) + &question;
                 let answer = host
                     .prompt(&shown)
                     .ok_or_else(|| RuntimeError::new(RuntimeErrorKind::NoInput, stmt.span))?;
                 let answer = answer.trim_end_matches(['\r', '\n']).to_string();
-                let value = match target.name().map(|n| n.sigil) {
-                    Some(crate::ast::Sigil::String) => Value::Str(answer),
-                    _ => Value::Real(crate::interp::functions::string::val(&answer)),
-                };
-                self.assign(target, value)?;
+                if let [target] = targets.as_slice()
+                    && target.name().map(|n| n.sigil) == Some(crate::ast::Sigil::String)
+                {
+                    self.assign(target, Value::Str(answer))?;
+                    return Ok(Flow::Next);
+                }
+                // V+: numbers separated by spaces and/or commas, one per variable in turn;
+                // missing ones are 0, extra ones are ignored, anything else is an error.
+                let mut fields = answer
+                    .split([' ', '\t', ','])
+                    .filter(|field| !field.is_empty());
+                for target in targets {
+                    let value = match fields.next() {
+                        Some(field) => crate::interp::functions::string::parse_number(field)
+                            .ok_or_else(|| {
+                                RuntimeError::new(
+                                    RuntimeErrorKind::BadInput {
+                                        text: field.to_string(),
+                                    },
+                                    target.span,
+                                )
+                            })?,
+                        None => 0.0,
+                    };
+                    self.assign(target, Value::Real(value))?;
+                }
                 Ok(Flow::Next)
             }
             StmtKind::Pause => Ok(Flow::Pause),
@@ -480,7 +504,8 @@ impl Engine {
                 ))
             }
             StmtKind::Unsupported { keyword, .. }
-                if IGNORED_STATEMENTS.contains(&keyword.text.to_ascii_uppercase().as_str()) =>
+                if crate::parser::IGNORED_STATEMENTS
+                    .contains(&keyword.text.to_ascii_uppercase().as_str()) =>
             {
                 Ok(Flow::Next)
             }

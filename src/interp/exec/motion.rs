@@ -210,7 +210,15 @@ impl Engine {
                     settings.speed_once = Some(setting);
                 }
             }
-            StmtKind::Accel { accel, decel } => {
+            StmtKind::Accel {
+                profile,
+                accel,
+                decel,
+            } => {
+                let profile = match profile {
+                    Some(e) => Some(self.whole(e, "ACCEL profile")?),
+                    None => None,
+                };
                 let a = match accel {
                     Some(e) => Some(self.eval_real(e, "ACCEL")?),
                     None => None,
@@ -220,6 +228,14 @@ impl Engine {
                     None => None,
                 };
                 let settings = self.controller.settings_mut();
+                // V+ profiles are 0..8; one that is not defined is profile 0.
+                if let Some(profile) = profile {
+                    settings.profile = if (0..=8).contains(&profile) {
+                        profile
+                    } else {
+                        0
+                    };
+                }
                 // V+ clamps out-of-range percentages; zero or less would never move.
                 if let Some(a) = a {
                     settings.accel = a.clamp(1.0, 100.0);

@@ -31,6 +31,9 @@ pub enum FunctionKind {
     /// Takes a variable, not a value (`DEFINED`): the interpreter resolves the name and calls
     /// [`defined`].
     Special,
+    /// Reads the state of the system the engine keeps beyond the arm (settings, tasks,
+    /// errors, switches, parameters): evaluated by the interpreter from its values.
+    System,
 }
 
 /// Description of one built-in function.
@@ -64,7 +67,7 @@ const fn info(
     }
 }
 
-use FunctionKind::{Machine, Pure, Special};
+use FunctionKind::{Machine, Pure, Special, System};
 use ValueType::{PPoint, Real, Str, Trans};
 
 /// Every built-in function, in the order of spec section 2.
@@ -113,6 +116,7 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("$MID", Pure, 2, Some(3), Str),
     info("VAL", Pure, 1, Some(1), Real),
     info("ASC", Pure, 1, Some(2), Real),
+    info("ACCEL", System, 1, Some(1), Real),
 ];
 
 /// The description of the built-in function `name` (any case), if there is one.

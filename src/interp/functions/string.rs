@@ -255,6 +255,21 @@ fn pad(text: String, width: usize) -> String {
 /// `VAL($s)`: the number at the start of `$s` after blanks: an optional sign, digits with an
 /// optional decimal point, and an optional exponent (`e`/`E`, sign, digits). Text after the
 /// number is ignored; a string without a number gives 0.
+/// A whole field read as a number (`12`, `-3.5`, `1e-3`), or `None` when any of it is not part
+/// of one (PROMPT's rule for real variables).
+pub fn parse_number(field: &str) -> Option<f64> {
+    let field = field.trim();
+    let ok = !field.is_empty()
+        && field
+            .bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'))
+        && field.bytes().any(|b| b.is_ascii_digit());
+    if !ok {
+        return None;
+    }
+    field.parse::<f64>().ok().filter(|x| x.is_finite())
+}
+
 pub fn val(s: &str) -> f64 {
     let s = s.trim_start_matches([' ', '\t']);
     let b = s.as_bytes();
