@@ -353,6 +353,19 @@ pub enum StmtKind {
         /// Whether parentheses were written (`CALL p` versus `CALL p()`).
         parens: bool,
     },
+    /// `CALLS $name(args)`: CALL of the program a string names (V+).
+    Calls {
+        /// The string expression naming the program.
+        program: Expr,
+        /// The arguments, as CALL's.
+        args: Vec<Option<Expr>>,
+    },
+    /// `EXIT [n]` (`exit` true): leave the n-th enclosing FOR, WHILE or DO loop; `NEXT [n]`:
+    /// go to its END (the loop test). `n` is a literal, 1 when omitted (V+).
+    LoopJump { exit: bool, count: u32 },
+    /// A statement about the controller and its tasks rather than the arm or the variables:
+    /// timers, tasks and events, robot attachment, system switches and parameters.
+    System(SystemStmt),
     /// `RETURN`.
     Return,
     /// `TYPE items`; an item may be empty (`TYPE`, `TYPE "a", , "b"`).
@@ -384,6 +397,68 @@ pub enum StmtKind {
     /// A line (or the opening line of a block) that could not be parsed; the error was
     /// reported. `body` keeps the statements of a broken block so they are not lost.
     Error { body: Vec<Stmt> },
+}
+
+/// The V+ statements of [`StmtKind::System`] (V+ Language Reference Guide, under each name).
+#[derive(Debug, Clone, PartialEq)]
+pub enum SystemStmt {
+    /// `TIMER n = value`.
+    Timer { timer: Expr, value: Expr },
+    /// `EXECUTE [/C] [task] program(args) [, cycles [, step]]`.
+    Execute {
+        /// `/C`: attach the robot only if it can be (task 0).
+        conditional: bool,
+        /// The task, task 0 when omitted.
+        task: Option<Expr>,
+        /// The program (V+ allows omitting it: the task's last program).
+        program: Option<Name>,
+        /// The arguments, passed by value.
+        args: Vec<Option<Expr>>,
+        /// How many cycles (1 when omitted, negative: for ever).
+        cycles: Option<Expr>,
+        /// The step to start at (the first cycle only).
+        step: Option<Expr>,
+    },
+    /// `ABORT [task]`: stop the task's program after its current statement.
+    Abort { task: Option<Expr> },
+    /// `KILL [task]`: clear a stopped task's stack.
+    Kill { task: Option<Expr> },
+    /// `SET.EVENT [task]` (`set` true) / `CLEAR.EVENT [task]`: the task's event flag.
+    Event { set: bool, task: Option<Expr> },
+    /// `WAIT.EVENT [mask] [, timeout]`.
+    WaitEvent {
+        mask: Option<Expr>,
+        timeout: Option<Expr>,
+    },
+    /// `RELEASE [task]`: let other tasks run now.
+    Release { task: Option<Expr> },
+    /// `ATTACH [(lun [, mode])] [$device]`: logical unit 0 (the default) is the robot.
+    Attach {
+        lun: Option<Expr>,
+        mode: Option<Expr>,
+        device: Option<Expr>,
+    },
+    /// `DETACH [(lun)]`.
+    Detach { lun: Option<Expr> },
+    /// `SELECT ROBOT = unit` (the device word as written).
+    Select { device: Name, unit: Expr },
+    /// `ENABLE switch, ...` (`on` true) / `DISABLE switch, ...`: each switch a name, or a
+    /// name with an index.
+    Enable { on: bool, switches: Vec<Expr> },
+    /// `SWITCH name = value`.
+    SetSwitch { switch: Expr, value: Expr },
+    /// `PARAMETER name = value`.
+    Parameter { parameter: Expr, value: Expr },
+    /// `CALIBRATE [mode] [, status]`.
+    Calibrate {
+        mode: Option<Expr>,
+        /// A real variable that receives 1 (success) or a V+ error code.
+        status: Option<Target>,
+    },
+    /// `BRAKE`: stop the robot's motion now, from any task.
+    Brake,
+    /// `ESTOP`: the emergency stop.
+    EStop,
 }
 
 impl Stmt {

@@ -355,7 +355,7 @@ impl Flow<'_> {
 }
 
 /// The variable reads inside an expression: every variable and element, except the argument
-/// of `DEFINED` (whose element indices are still read).
+/// of `DEFINED` and `LAST`, which test a name (whose element indices are still read).
 fn collect_reads<'a>(expr: &'a Expr, reads: &mut Vec<&'a Name>) {
     match &expr.kind {
         ExprKind::Variable(name) | ExprKind::WholeArray(name) => reads.push(name),
@@ -364,7 +364,7 @@ fn collect_reads<'a>(expr: &'a Expr, reads: &mut Vec<&'a Name>) {
             indices.iter().for_each(|index| collect_reads(index, reads));
         }
         ExprKind::Call {
-            builtin: Some(Builtin::Defined),
+            builtin: Some(Builtin::Defined | Builtin::Last),
             args,
             ..
         } => {
@@ -502,6 +502,22 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
                 }
             }
         }
+        StmtKind::Calls { program, args } => {
+            reads.push(program);
+            for arg in args.iter().flatten() {
+                match &arg.kind {
+                    ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
+                        writes.push(name.key.clone());
+                    }
+                    ExprKind::Element { array, indices } => {
+                        reads.extend(indices);
+                        writes.push(array.key.clone());
+                    }
+                    _ => reads.push(arg),
+                }
+            }
+        }
+        StmtKind::System(system) => system_effects(system, &mut reads, &mut writes),
         StmtKind::Type { items } => reads.extend(items.iter().flatten()),
         StmtKind::Fail { message } => reads.extend(message),
         StmtKind::Unsupported { text, .. } => {
@@ -516,6 +532,61 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
         _ => {}
     }
     Effects { reads, writes }
+}
+
+/// What a system statement reads and assigns. Switch and parameter names are names, not
+/// reads (their indices are read).
+fn system_effects<'a>(
+    system: &'a crate::ast::SystemStmt,
+    reads: &mut Vec<&'a Expr>,
+    writes: &mut Vec<String>,
+) {
+    use crate::ast::SystemStmt as S;
+    let name_indices = |name: &'a Expr, reads: &mut Vec<&'a Expr>| {
+        if let ExprKind::Element { indices, .. } = &name.kind {
+            reads.extend(indices);
+        }
+    };
+    match system {
+        S::Timer { timer, value } => reads.extend([timer, value]),
+        S::Execute {
+            task,
+            args,
+            cycles,
+            step,
+            ..
+        } => {
+            reads.extend(task.iter().chain(cycles).chain(step));
+            reads.extend(args.iter().flatten());
+        }
+        S::Abort { task } | S::Kill { task } | S::Release { task } | S::Event { task, .. } => {
+            reads.extend(task)
+        }
+        S::WaitEvent { mask, timeout } => reads.extend(mask.iter().chain(timeout)),
+        S::Attach { lun, mode, device } => reads.extend(lun.iter().chain(mode).chain(device)),
+        S::Detach { lun } => reads.extend(lun),
+        S::Select { unit, .. } => reads.push(unit),
+        S::Enable { switches, .. } => switches.iter().for_each(|s| name_indices(s, reads)),
+        S::SetSwitch {
+            switch: name,
+            value,
+        }
+        | S::Parameter {
+            parameter: name,
+            value,
+        } => {
+            name_indices(name, reads);
+            reads.push(value);
+        }
+        S::Calibrate { mode, status } => {
+            reads.extend(mode);
+            if let Some(status) = status {
+                reads.extend(indices(status));
+                writes.extend(status.name().map(|name| name.key.clone()));
+            }
+        }
+        S::Brake | S::EStop => {}
+    }
 }
 
 #[cfg(test)]

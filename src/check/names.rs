@@ -147,6 +147,31 @@ fn calls(context: &Context<'_>, program: &Program, out: &mut Vec<CheckDiagnostic
         | StmtKind::ReactE { program: callee } => {
             resolve(context, callee, out);
         }
+        StmtKind::System(crate::ast::SystemStmt::Execute {
+            program: Some(callee),
+            args,
+            ..
+        }) => {
+            let Some(found) = resolve(context, callee, out) else {
+                return;
+            };
+            let expected = found.signature.params.len();
+            if args.len() > expected {
+                out.push(CheckDiagnostic::ArgumentCount {
+                    program: callee.text.clone(),
+                    expected,
+                    given: args.len(),
+                    span: stmt.span,
+                    definition: found.header,
+                });
+            }
+        }
+        // CALLS "name": a constant names a program the module must have.
+        StmtKind::Calls { program, .. } => {
+            if let crate::ast::ExprKind::String(text) = &program.kind {
+                resolve(context, &Name::new(text.trim(), program.span), out);
+            }
+        }
         _ => {}
     });
 }

@@ -170,7 +170,9 @@ fn result_type(builtin: Builtin) -> Option<Ty> {
     Some(match builtin {
         Here | Trans | Rpy | Rx | Ry | Rz | Null | Shift | Inverse | Frame => Ty::Trans,
         PPoint => Ty::PPoint,
-        Encode | Chr | Mid => Ty::Str,
+        Encode | Chr | Mid | IntBStr | LngBStr | FltBStr | DblBStr | ErrorText | Time | Decode => {
+            Ty::Str
+        }
         _ => Ty::Real,
     })
 }
@@ -185,8 +187,9 @@ fn argument_want(builtin: Builtin, index: usize) -> Option<Want> {
         Inverse | Frame => Some(Want::Trans),
         Dx | Dy | Dz | Distance => Some(Want::Location),
         Len | Val => Some(Want::Str),
-        Mid => Some(if index == 0 { Want::Str } else { Want::Real }),
-        Defined | Encode => None,
+        Mid | IntB | LngB | FltB | DblB => Some(if index == 0 { Want::Str } else { Want::Real }),
+        Decode => Some(if index < 2 { Want::Str } else { Want::Real }),
+        Defined | Encode | Last => None,
         _ => Some(Want::Real),
     }
 }
@@ -472,6 +475,14 @@ impl Checker<'_> {
                 }
             }
             StmtKind::Type { items } => items.iter().flatten().for_each(|item| self.inner(item)),
+            StmtKind::Calls { program, args } => {
+                self.require(program, Want::Str, "the CALLS program name");
+                args.iter().flatten().for_each(|arg| self.inner(arg));
+            }
+            StmtKind::System(crate::ast::SystemStmt::Timer { timer, value }) => {
+                self.require(timer, Want::Real, "the timer number");
+                self.require(value, Want::Real, "the timer value");
+            }
             StmtKind::Prompt { text, targets } => {
                 if let Some(text) = text {
                     self.require(text, Want::Str, "the PROMPT text");

@@ -12,6 +12,7 @@
 mod data;
 mod expr;
 mod stmt;
+mod system;
 
 pub use expr::number;
 pub use stmt::INDENT;

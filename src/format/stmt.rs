@@ -341,6 +341,9 @@ fn simple_stmt(kind: &StmtKind) -> String {
                 format!("CALL {}", name(program))
             }
         }
+        StmtKind::Calls { program, args } => super::system::calls(program, args),
+        StmtKind::LoopJump { exit, count } => super::system::loop_jump(*exit, *count),
+        StmtKind::System(system) => super::system::system(system),
         StmtKind::Return => "RETURN".to_string(),
         StmtKind::Type { items } => keyword_then("TYPE", optional_list(items)),
         StmtKind::Prompt { text, targets } => {

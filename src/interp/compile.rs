@@ -105,6 +105,7 @@ pub fn compile(program: &Program, lines: &LineIndex) -> CompiledProgram {
         code: Vec::new(),
         labels: HashMap::new(),
         for_slots: 0,
+        loops: Vec::new(),
     };
     c.block(&program.body);
     let end_span = program.end.unwrap_or(Span::at(program.span.end));
@@ -123,6 +124,17 @@ struct Compiler<'a> {
     code: Vec<Instr>,
     labels: HashMap<u32, usize>,
     for_slots: usize,
+    /// The enclosing FOR, WHILE and DO loops, innermost last: the jumps of their NEXT and
+    /// EXIT statements, patched when the loop's end is known.
+    loops: Vec<LoopJumps>,
+}
+
+#[derive(Default)]
+struct LoopJumps {
+    /// Jumps to the loop's END (its test).
+    next: Vec<usize>,
+    /// Jumps past the loop.
+    exit: Vec<usize>,
 }
 
 impl Compiler<'_> {
@@ -148,6 +160,17 @@ impl Compiler<'_> {
                 *target = to
             }
             _ => {}
+        }
+    }
+
+    /// Closes the innermost loop: its NEXT jumps go to `test`, its EXIT jumps to `after`.
+    fn close_loop(&mut self, test: usize, after: usize) {
+        let jumps = self.loops.pop().unwrap_or_default();
+        for at in jumps.next {
+            self.patch(at, test);
+        }
+        for at in jumps.exit {
+            self.patch(at, after);
         }
     }
 
@@ -220,11 +243,13 @@ impl Compiler<'_> {
                     },
                     head.to(condition.span),
                 );
+                self.loops.push(LoopJumps::default());
                 self.block(body);
                 self.clause(end);
                 self.emit(Op::Jump(test), end.span);
                 let after = self.here();
                 self.patch(test, after);
+                self.close_loop(test, after);
             }
             StmtKind::DoUntil {
                 body,
@@ -232,15 +257,18 @@ impl Compiler<'_> {
                 until,
             } => {
                 let start = self.here();
+                self.loops.push(LoopJumps::default());
                 self.block(body);
                 self.clause(until);
-                self.emit(
+                let test = self.emit(
                     Op::JumpUnless {
                         condition: condition.clone(),
                         target: start,
                     },
                     until.span,
                 );
+                let after = self.here();
+                self.close_loop(test, after);
             }
             StmtKind::For {
                 variable,
@@ -271,9 +299,10 @@ impl Compiler<'_> {
                     },
                     head_span,
                 );
+                self.loops.push(LoopJumps::default());
                 self.block(body);
                 self.clause(end);
-                self.emit(
+                let next = self.emit(
                     Op::ForNext {
                         slot,
                         variable: variable.clone(),
@@ -283,6 +312,7 @@ impl Compiler<'_> {
                 );
                 let after = self.here();
                 self.patch(test, after);
+                self.close_loop(next, after);
             }
             StmtKind::Case {
                 selector,
@@ -321,6 +351,20 @@ impl Compiler<'_> {
                 if let Op::Case { arms, any, .. } = &mut self.code[case].op {
                     *arms = targets;
                     *any = any_target.unwrap_or(after);
+                }
+            }
+            // The parser has checked that the count does not exceed the enclosing loops; a
+            // statement that would is kept, and fails when it runs.
+            StmtKind::LoopJump { exit, count }
+                if (*count as usize) <= self.loops.len() && *count >= 1 =>
+            {
+                let jump = self.emit(Op::Jump(0), stmt.span);
+                let depth = self.loops.len() - *count as usize;
+                let jumps = &mut self.loops[depth];
+                if *exit {
+                    jumps.exit.push(jump);
+                } else {
+                    jumps.next.push(jump);
                 }
             }
             _ => {

@@ -200,6 +200,25 @@ pub struct Engine {
     immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
+    /// The system timers (TIMER), shared by every task.
+    pub(crate) timers: crate::interp::exec::system::Timers,
+    /// The latest error of each task (`ERROR(task)`), by task number.
+    pub(crate) task_errors: [TaskError; TASK_COUNT],
+    /// The task whose state the engine's fields hold (the running one).
+    pub(crate) current_task: usize,
+}
+
+/// Tasks 0..27, as a V+ controller with the V+ Extensions has (V+ Language User's Guide,
+/// "Specifying Tasks, Time Slices, and Priorities").
+pub const TASK_COUNT: usize = 28;
+
+/// The latest error of a task, as `ERROR(task, select)` reports it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TaskError {
+    /// The V+ error code (0: none yet).
+    pub code: i32,
+    /// Whether it concerned the robot (`ERROR(task, 3)` is then robot 1).
+    pub robot: bool,
 }
 
 impl Engine {
@@ -255,7 +274,21 @@ impl Engine {
             failed_frames: Vec::new(),
             immediate_base: None,
             type_pending: String::new(),
+            timers: Default::default(),
+            task_errors: [TaskError::default(); TASK_COUNT],
+            current_task: 0,
         }
+    }
+
+    /// The latest error of task `task` (-1: the current task), `None` for a number that is
+    /// not a task.
+    pub(crate) fn task_error(&self, task: i64) -> Option<TaskError> {
+        let index = if task == -1 {
+            self.current_task
+        } else {
+            usize::try_from(task).ok().filter(|&t| t < TASK_COUNT)?
+        };
+        Some(self.task_errors[index])
     }
 
     /// The names of the loaded programs, in source order (as written).
@@ -820,6 +853,10 @@ impl Engine {
 
     fn handle_error(&mut self, err: RuntimeError, instr: &Instr) -> StepOutcome {
         let err = self.locate(err);
+        self.task_errors[self.current_task] = TaskError {
+            code: err.kind.vplus_code(),
+            robot: err.kind.is_robot_error(),
+        };
         if let Some(depth) = self.immediate_base
             && self.frames.len() > depth
         {

@@ -213,6 +213,77 @@ pub enum RuntimeErrorKind {
         /// What would be right.
         help: String,
     },
+
+    /// A program that did not load (a syntax error in it) was called or started.
+    #[error("program {name} is not executable: it has {errors} syntax error(s)")]
+    #[diagnostic(
+        code(rpl::runtime::not_executable),
+        help("fix the program's syntax errors (rpl check lists them) and load the module again")
+    )]
+    NotExecutable {
+        /// The program.
+        name: String,
+        /// How many syntax errors it has.
+        errors: usize,
+    },
+
+    /// A task number outside the controller's tasks, or a task in the wrong state.
+    #[error("task {task} {reason}")]
+    #[diagnostic(code(rpl::runtime::task), help("{help}"))]
+    Task {
+        /// The task number.
+        task: i64,
+        /// What is wrong with it.
+        reason: String,
+        /// What would be right.
+        help: String,
+    },
+
+    /// A task moved the robot, or changed its settings, without having it attached.
+    #[error("the robot is not attached to this task (task {task}){owner}")]
+    #[diagnostic(
+        code(rpl::runtime::robot_not_attached),
+        help(
+            "V+: *Robot not attached to this program*. Task 0 attaches the robot when it starts; another task must ATTACH () it, after the task holding it has DETACHed it"
+        )
+    )]
+    NotAttached {
+        /// The task that tried.
+        task: usize,
+        /// ", it is attached to task n" when another task holds it.
+        owner: String,
+    },
+
+    /// A motion with the robot's power off.
+    #[error("robot power is off")]
+    #[diagnostic(
+        code(rpl::runtime::power_off),
+        help(
+            "V+: *Robot power off*. ENABLE POWER (the monitor, or a program) turns it on; an E-stop turns it off"
+        )
+    )]
+    PowerOff,
+
+    /// A motion before the robot was calibrated.
+    #[error("the robot is not calibrated")]
+    #[diagnostic(
+        code(rpl::runtime::not_calibrated),
+        help("V+: *Robot not calibrated*. CALIBRATE (the monitor, or a program) calibrates it")
+    )]
+    NotCalibrated,
+
+    /// An emergency stop (scripted in the cell file, or ESTOP).
+    #[error("emergency stop at {time} s")]
+    #[diagnostic(
+        code(rpl::runtime::estop),
+        help(
+            "V+: *External E-STOP*. Robot power went off; ENABLE POWER after the cause is cleared"
+        )
+    )]
+    EStop {
+        /// Simulated time of the stop, s.
+        time: String,
+    },
 }
 
 /// One CALL on the way to an error: the caller and the line of its CALL.
@@ -318,5 +389,71 @@ impl Diagnostic for RuntimeError {
         self.source.as_ref()?;
         let label = LabeledSpan::new_primary_with_span(Some(self.kind.to_string()), self.span);
         Some(Box::new(std::iter::once(label)))
+    }
+}
+
+impl RuntimeErrorKind {
+    /// The V+ error code of this error (V+ Language Reference Guide, Appendix B), which
+    /// `ERROR()` returns and `$ERROR()` turns into V+'s message. RPL's own errors without a
+    /// V+ counterpart take the nearest V+ code, listed here.
+    pub fn vplus_code(&self) -> i32 {
+        use crate::interp::error::ValueError as V;
+        use crate::trajectory::PlanError as P;
+        match self {
+            RuntimeErrorKind::Value(value) => match value {
+                V::TypeMismatch { .. } => -402,
+                V::DivisionByZero { .. } => -409,
+                V::UndefinedValue { .. } => -401,
+                V::BadArgument { .. } | V::Arity { .. } | V::MachineState { .. } => -407,
+                V::UnknownFunction { .. } => -462,
+                V::BadIndex { .. } | V::SubscriptCount { .. } => -404,
+                #[allow(unreachable_patterns)]
+                _ => -402,
+            },
+            RuntimeErrorKind::Motion(MotionError::IllegalConfigurationChange { .. }) => -612,
+            RuntimeErrorKind::Motion(MotionError::Plan(plan)) => match plan {
+                P::JointLimit { .. } | P::PathJointLimit { .. } => -1002,
+                P::Unreachable { .. } => -610,
+                P::Singular { .. } => -618,
+                P::ConfigurationChange { .. } => -612,
+                _ => -613,
+            },
+            #[allow(unreachable_patterns)]
+            RuntimeErrorKind::Motion(_) => -613,
+            RuntimeErrorKind::Servo(_) => -1003,
+            RuntimeErrorKind::Fail { .. } => -423,
+            RuntimeErrorKind::UndefinedProgram { .. } => -406,
+            RuntimeErrorKind::UndefinedLabel { .. } => -412,
+            RuntimeErrorKind::ArgumentCount { .. } | RuntimeErrorKind::ArrayMismatch { .. } => -408,
+            RuntimeErrorKind::RecursionDepth { .. } => -413,
+            RuntimeErrorKind::StepBudget { .. } | RuntimeErrorKind::Aborted => -400,
+            RuntimeErrorKind::BadSignal { .. } => -405,
+            RuntimeErrorKind::GraspFailed { .. } => -423,
+            RuntimeErrorKind::Collision { .. } => -901,
+            RuntimeErrorKind::NoInput => -504,
+            RuntimeErrorKind::BadInput { .. } => -456,
+            RuntimeErrorKind::Unsupported { .. } => -452,
+            RuntimeErrorKind::BadOperand { .. } => -407,
+            RuntimeErrorKind::NotExecutable { .. } => -307,
+            RuntimeErrorKind::Task { .. } => -311,
+            RuntimeErrorKind::NotAttached { .. } => -601,
+            RuntimeErrorKind::PowerOff => -604,
+            RuntimeErrorKind::NotCalibrated => -605,
+            RuntimeErrorKind::EStop { .. } => -608,
+        }
+    }
+
+    /// Whether the error concerns the robot (`ERROR(task, 3)` names it).
+    pub fn is_robot_error(&self) -> bool {
+        matches!(
+            self,
+            RuntimeErrorKind::Motion(_)
+                | RuntimeErrorKind::Servo(_)
+                | RuntimeErrorKind::Collision { .. }
+                | RuntimeErrorKind::NotAttached { .. }
+                | RuntimeErrorKind::PowerOff
+                | RuntimeErrorKind::NotCalibrated
+                | RuntimeErrorKind::EStop { .. }
+        )
     }
 }

@@ -83,6 +83,32 @@ impl BlockBuilder {
     /// Adds one line.
     pub fn push(&mut self, line: ParsedLine, errors: &mut Vec<SyntaxError>) {
         self.check_declaration_order(&line, errors);
+        if let LineKind::Simple(StmtKind::LoopJump { exit, count }) = &line.kind {
+            let loops = self
+                .stack
+                .iter()
+                .filter(|frame| {
+                    matches!(
+                        frame.kind,
+                        FrameKind::While { .. } | FrameKind::Do | FrameKind::For { .. }
+                    )
+                })
+                .count();
+            if *count as usize > loops {
+                let word = if *exit { "EXIT" } else { "NEXT" };
+                errors.push(
+                    SyntaxError::new(
+                        Code::InvalidOperand,
+                        format!("`{word} {count}` is inside {loops} loop(s)"),
+                        line.span,
+                        "not that many FOR, WHILE or DO loops around it",
+                    )
+                    .with_help(format!(
+                        "{word} n counts the FOR, WHILE and DO blocks around the statement (IF and CASE do not count)"
+                    )),
+                );
+            }
+        }
         match line.kind {
             LineKind::Simple(_) => {
                 let stmt = simple_stmt(line);

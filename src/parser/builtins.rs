@@ -81,6 +81,19 @@ builtins! {
     Mid => "$MID", 3, Some(3), "`$MID($s, i, n)`";
     Val => "VAL", 1, Some(1), "`VAL($s)`";
     Accel => "ACCEL", 1, Some(1), "`ACCEL(select)`: 0 profile, 1 acceleration, 2 deceleration, 3 and 4 their maxima (percent)";
+    IntB => "INTB", 1, Some(2), "`INTB($s, first)`: two bytes as a signed 16-bit integer, most significant first";
+    IntBStr => "$INTB", 1, Some(1), "`$INTB(x)`: the low 16 bits of INT(x) as two bytes";
+    LngB => "LNGB", 1, Some(2), "`LNGB($s, first)`: four bytes as a signed 32-bit integer";
+    LngBStr => "$LNGB", 1, Some(1), "`$LNGB(x)`: the low 32 bits of INT(x) as four bytes";
+    FltB => "FLTB", 1, Some(2), "`FLTB($s, first)`: four bytes as an IEEE single-precision number";
+    FltBStr => "$FLTB", 1, Some(1), "`$FLTB(x)`: x as four bytes, IEEE single precision";
+    DblB => "DBLB", 1, Some(2), "`DBLB($s, first)`: eight bytes as an IEEE double-precision number";
+    DblBStr => "$DBLB", 1, Some(1), "`$DBLB(x)`: x as eight bytes, IEEE double precision";
+    ErrorText => "$ERROR", 1, Some(1), "`$ERROR(code)`: the V+ message of an error code";
+    Error => "ERROR", 0, Some(2), "`ERROR(task, select)`: the V+ code of the task's latest error (-1 or omitted: this task)";
+    Time => "$TIME", 0, Some(2), "`$TIME(date, time)`: date and time as `dd-mmm-yy hh:mm:ss`";
+    Last => "LAST", 1, Some(1), "`LAST(a[])`: the highest index of the array with a defined element, -1 if none";
+    Decode => "$DECODE", 2, Some(3), "`$DECODE($var, $breaks, mode)`: takes the leading substring off $var and returns it";
 }
 
 /// V+ functions a pasted program may use that RPL does not provide.
@@ -89,25 +102,12 @@ pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
     "SWITCH",
     "TASK",
     "IOSTAT",
-    "$ERROR",
-    "ERROR",
-    "$TIME",
-    "LAST",
     "PARAMETER",
-    "$DECODE",
-    "$LNGB",
-    "$FLTB",
     "STATUS",
     "GETC",
-    "$INTB",
-    "INTB",
     "$TRUNCATE",
     "ID",
     "PRIORITY",
-    "LNGB",
-    "FLTB",
-    "DBLB",
-    "$DBLB",
     "PENDANT",
     "GET.EVENT",
 ];

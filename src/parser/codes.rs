@@ -62,6 +62,8 @@ codes! {
         "A V+ function RPL does not provide (`STATE`, `SWITCH`, `$ERROR`, ...).";
     UnsupportedStatement => "unsupported_statement",
         "Warning: a V+ statement RPL recognises but does not execute (`ATTACH`, `DETACH`, ...).";
+    IgnoredOperand => "ignored_operand",
+        "Warning: an operand RPL reads and ignores (EXECUTE's task priorities).";
     InvalidLabel => "invalid_label",
         "A step label or label operand that is not an integer from 0 to 65535.";
     OperandCount => "operand_count",

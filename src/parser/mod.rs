@@ -34,12 +34,14 @@ mod recovery;
 mod rich;
 mod simple;
 mod stmt;
+mod vplus;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
 pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
 pub use stmt::{IGNORED_STATEMENTS, UNSUPPORTED_STATEMENTS};
+pub use vplus::VPLUS_STATEMENTS;
 
 /// Nearest-name suggestions, shared with the static checks (`crate::check`).
 pub use recovery::nearest;

@@ -17,22 +17,11 @@ use crate::lexer::{Kw, Token, Word};
 
 /// V+ statements a pasted program may contain that RPL recognises but does not execute.
 pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
-    "ATTACH",
-    "DETACH",
-    "SELECT",
-    "ENABLE",
-    "DISABLE",
-    "EXECUTE",
-    "ABORT",
-    "KILL",
     "FOPEN",
     "FCLOSE",
     "FEMPTY",
     "READ",
     "WRITE",
-    "EXIT",
-    "NEXT",
-    "CALLS",
     "CPON",
     "CPOFF",
     "NONULL",
@@ -43,15 +32,9 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
     "NEST",
     "SINGLE",
     "MULTIPLE",
-    "WAIT.EVENT",
-    "TIMER",
-    "PARAMETER",
     "SETDEVICE",
     "FSET",
     "ACCURACY",
-    "BRAKE",
-    "CLEAR.EVENT",
-    "SET.EVENT",
     "TWAIT",
     "RUNSIG",
     "SOLVE.FLAGS",
@@ -66,15 +49,13 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
     "FCMND",
     "FDELETE",
     "FSEEK",
-    "CALIBRATE",
 ];
 
 /// The statements of [`UNSUPPORTED_STATEMENTS`] that change nothing in the simulation: running
 /// one does nothing (the loader has warned). Every other unsupported statement stops the run
 /// with `rpl::runtime::unsupported`, because the program depends on its effect.
 pub const IGNORED_STATEMENTS: &[&str] = &[
-    "ATTACH", "DETACH", "SELECT", "ENABLE", "DISABLE", "CPON", "CPOFF", "NONULL", "NULL", "SINGLE",
-    "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG",
+    "CPON", "CPOFF", "NONULL", "NULL", "SINGLE", "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG",
 ];
 
 /// What a line holds, before blocks are assembled.
@@ -239,7 +220,7 @@ pub(super) fn error_expr(span: Span) -> Expr {
 }
 
 impl<'t, 'src: 't> Builder<'_, 't, 'src> {
-    fn report_rich(&mut self, errors: Vec<Rich<'t, Token<'src>, Span>>) {
+    pub(super) fn report_rich(&mut self, errors: Vec<Rich<'t, Token<'src>, Span>>) {
         // One diagnostic per line is enough: later ones are usually consequences.
         if let Some(error) = errors.into_iter().next() {
             self.errors.push(convert_rich(&error));
@@ -574,6 +555,9 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             second,
             Some(Token::Assign) | Some(Token::LBracket) | Some(Token::Eq)
         );
+        if !looks_assigned && super::vplus::VPLUS_STATEMENTS.contains(&upper.as_str()) {
+            return self.vplus_statement(&upper, &tokens[1..]);
+        }
         if !looks_assigned && UNSUPPORTED_STATEMENTS.contains(&upper.as_str()) {
             let text = source
                 .get(self.head.end..span.end)

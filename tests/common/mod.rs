@@ -323,6 +323,9 @@ fn kind(k: &StmtKind) -> String {
         S::Stop => "(STOP)".to_string(),
         S::Fail { message } => format!("(FAIL {})", optional(message)),
         S::Unsupported { keyword, text } => format!("(unsupported {} {text:?})", keyword.text),
+        S::Calls { program, args } => format!("(CALLS {} {})", expr(program), optional_list(args)),
+        S::LoopJump { exit, count } => format!("({} {count})", if *exit { "EXIT" } else { "NEXT" }),
+        S::System(system) => format!("(system {system:?})"),
         S::Error { body: b } => format!("(error [{}])", body(b)),
     }
 }

@@ -21,6 +21,7 @@ use crate::sim::Controller;
 struct StateView<'a> {
     controller: &'a Controller,
     triggered: bool,
+    timers: &'a crate::interp::exec::system::Timers,
 }
 
 impl MachineState for StateView<'_> {
@@ -33,16 +34,7 @@ impl MachineState for StateView<'_> {
     }
 
     fn timer(&self, number: i64) -> Result<f64, ValueError> {
-        if !(1..=15).contains(&number) {
-            return Err(ValueError::BadArgument {
-                operation: "TIMER".into(),
-                argument: 0,
-                reason: format!("{number} is not a timer"),
-                help: "timers are 1..15".into(),
-            });
-        }
-        // Every timer starts with the run: TIMER(n) is the simulated time.
-        Ok(self.controller.time())
+        self.timers.read(number, self.controller)
     }
 
     fn speed(&self, setting: SpeedSetting) -> f64 {
@@ -229,7 +221,11 @@ impl Engine {
                     ));
                 };
                 if info.kind == FunctionKind::Special {
-                    return self.defined(args, expr);
+                    return match info.name {
+                        "LAST" => self.last_index(args),
+                        "$DECODE" => self.decode(args, expr),
+                        _ => self.defined(args, expr),
+                    };
                 }
                 if info.name == "$ENCODE" {
                     let items = self.encode_items(args)?;
@@ -250,6 +246,7 @@ impl Engine {
                     let view = StateView {
                         controller: &self.controller,
                         triggered: self.triggered,
+                        timers: &self.timers,
                     };
                     call_machine_of(info, &values, &view)
                 };

@@ -3,7 +3,8 @@
 
 mod eval;
 mod motion;
-mod system;
+mod special;
+pub(crate) mod system;
 mod wait;
 
 use std::collections::HashMap;
@@ -423,6 +424,30 @@ impl Engine {
                 args,
                 ..
             } => self.call(name, args, line),
+            StmtKind::Calls {
+                program: name,
+                args,
+            } => {
+                let value = self.eval(name)?;
+                let text = value
+                    .as_str("CALLS", 0)
+                    .map_err(|e| RuntimeError::new(e, name.span))?
+                    .trim()
+                    .to_string();
+                let program = crate::ast::Name::new(&text, name.span);
+                self.call(&program, args, line)
+            }
+            StmtKind::LoopJump { exit, count } => Err(RuntimeError::new(
+                bad_operand(
+                    format!(
+                        "{} {count} is not inside {count} FOR, WHILE or DO loop(s)",
+                        if *exit { "EXIT" } else { "NEXT" }
+                    ),
+                    "EXIT n and NEXT n count the loops around them",
+                ),
+                stmt.span,
+            )),
+            StmtKind::System(system) => self.system_statement(system, stmt, line, host),
             StmtKind::Return => Ok(Flow::Return),
             StmtKind::Type { items } => {
                 let (text, newline) = self.type_text(items)?;

@@ -8,9 +8,11 @@
 //!
 //! Names are case-insensitive and include their `$` or `#` prefix (`$MID`, `#PPOINT`).
 
+pub mod bytes;
 pub mod location;
 pub mod machine;
 pub mod math;
+pub mod messages;
 pub mod string;
 
 pub use location::decompose;
@@ -117,6 +119,19 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("VAL", Pure, 1, Some(1), Real),
     info("ASC", Pure, 1, Some(2), Real),
     info("ACCEL", System, 1, Some(1), Real),
+    info("$INTB", Pure, 1, Some(1), Str),
+    info("INTB", Pure, 1, Some(2), Real),
+    info("$LNGB", Pure, 1, Some(1), Str),
+    info("LNGB", Pure, 1, Some(2), Real),
+    info("$FLTB", Pure, 1, Some(1), Str),
+    info("FLTB", Pure, 1, Some(2), Real),
+    info("$DBLB", Pure, 1, Some(1), Str),
+    info("DBLB", Pure, 1, Some(2), Real),
+    info("$ERROR", Pure, 1, Some(1), Str),
+    info("ERROR", System, 0, Some(2), Real),
+    info("$TIME", System, 0, Some(2), Str),
+    info("LAST", Special, 1, Some(1), Real),
+    info("$DECODE", Special, 2, Some(3), Str),
 ];
 
 /// The description of the built-in function `name` (any case), if there is one.
@@ -165,6 +180,22 @@ pub fn call_pure(
         "SIN" | "COS" | "TAN" | "ASIN" | "ACOS" | "ATAN2" | "SQRT" | "ABS" | "INT" | "MIN"
         | "MAX" | "MOD" | "PI" | "RANDOM" => math::call(n, args, rng),
         "$ENCODE" | "$CHR" | "LEN" | "$MID" | "VAL" | "ASC" => string::call(n, args),
+        "$INTB" | "INTB" | "$LNGB" | "LNGB" | "$FLTB" | "FLTB" | "$DBLB" | "DBLB" => {
+            bytes::call(n, args)
+        }
+        "$ERROR" => {
+            let x = args[0].as_real(n, 0)?;
+            let code = if x.fract() == 0.0 && x.abs() < 1e9 {
+                x as i32
+            } else {
+                0
+            };
+            // V+ reports a code it does not know with its own message for that.
+            let text = messages::message(code)
+                .filter(|_| x.fract() == 0.0)
+                .unwrap_or("*Unknown error code*");
+            Ok(Value::Str(text.to_string()))
+        }
         _ => location::call(n, args),
     }
 }
