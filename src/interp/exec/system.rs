@@ -144,6 +144,12 @@ impl Engine {
                     .map_err(|e| RuntimeError::new(e, timer.span))?;
                 Ok(Flow::Next)
             }
+            // Until the task scheduler and the controller's switches exist, as before: the one
+            // program owns the robot.
+            SystemStmt::Attach { .. }
+            | SystemStmt::Detach { .. }
+            | SystemStmt::Select { .. }
+            | SystemStmt::Enable { .. } => Ok(Flow::Next),
             _ => Err(RuntimeError::new(
                 RuntimeErrorKind::Unsupported {
                     keyword: "this statement (not yet)".into(),
