@@ -30,11 +30,16 @@ fn clean_file_exits_zero() {
 
 #[test]
 fn warnings_alone_do_not_fail_the_check() {
-    let sample = format!(
+    // The V+ sample with a statement RPL recognises but does not execute.
+    let source = std::fs::read_to_string(format!(
         "{}/tests/programs/simplemove.v2",
         env!("CARGO_MANIFEST_DIR")
-    );
-    let (code, stdout, stderr) = rpl(&["check", &sample, "--syntax-only"]);
+    ))
+    .unwrap()
+    .replace("\tATTACH ()", "\tFSET (4) \"/flow none\"");
+    let sample = temp_file("warned.v2", &source);
+    let sample = sample.to_str().unwrap();
+    let (code, stdout, stderr) = rpl(&["check", sample, "--syntax-only"]);
     assert_eq!(code, 0);
     assert!(stdout.contains("0 errors, 1 warning"), "{stdout}");
     assert!(stderr.contains("rpl::syntax::unsupported_statement"));

@@ -229,12 +229,16 @@ fn labels_on_block_lines_are_kept() {
 
 #[test]
 fn v_plus_statements_rpl_does_not_run_are_kept_with_a_warning() {
-    let (rendered, codes) = common::program_body("ATTACH ()\nDETACH\nMOVE a");
+    let (rendered, codes) = common::program_body("FOPENR (5) \"f.txt\"\nMOVET p, 20\nMOVE a");
     assert_eq!(
         rendered,
-        "(unsupported ATTACH \"()\") (unsupported DETACH \"\") (MOVE a)"
+        "(unsupported FOPENR \"(5) \\\"f.txt\\\"\") (unsupported MOVET \"p, 20\") (MOVE a)"
     );
     assert_eq!(codes, ["rpl::syntax::unsupported_statement"; 2]);
+    // The V+ statements RPL runs parse without a warning.
+    let (rendered, codes) = common::program_body("ATTACH ()\nDETACH\nMOVE a");
+    assert!(codes.is_empty(), "{codes:?}");
+    assert!(rendered.starts_with("(system Attach"), "{rendered}");
 }
 
 #[test]

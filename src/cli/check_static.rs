@@ -24,14 +24,39 @@ pub fn external(files: &[PathBuf]) -> External {
     external
 }
 
-/// The static check diagnostics of a parsed module; none when it has syntax errors (its tree
-/// holds error nodes, and the syntax errors come first).
+/// The static check diagnostics of a parsed module. A program with a syntax error is left
+/// out (its tree holds error nodes, and its syntax errors are reported), as V+ keeps it not
+/// executable; the rest of the module is checked, the programs left out still known by name
+/// and parameters.
 pub fn checks(parse: &Parse, external: &External) -> Vec<CheckDiagnostic> {
-    if parse.has_errors() {
-        Vec::new()
-    } else {
-        check_module_with(&parse.module, external)
+    if !parse.has_errors() {
+        return check_module_with(&parse.module, external);
     }
+    let errors: Vec<crate::ast::Span> = parse
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| d.span)
+        .collect();
+    let mut external = external.clone();
+    let mut module = parse.module.clone();
+    module.items.retain(|item| match item {
+        crate::ast::Item::Program(program) => {
+            let broken = errors.iter().any(|span| {
+                span.start >= program.span.start
+                    && span.start < program.span.end.max(program.span.start + 1)
+            });
+            if broken {
+                external
+                    .programs
+                    .push(crate::check::ProgramSignature::of(program));
+            }
+            !broken
+        }
+        _ => true,
+    });
+    // Errors outside every program (a data entry, a stray line) leave the programs whole.
+    check_module_with(&module, &external)
 }
 
 /// Prints the diagnostics on stderr.

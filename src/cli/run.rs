@@ -1,7 +1,10 @@
-//! `rpl run FILE [PROGRAM] [--robot R] [--cell C] [--trace T.csv] [--events E.jsonl] [--dt S]
-//! [--servo ideal|pid]`: runs a program on the simulated arm in a cell (default: the block-tower
-//! cell), prints its TYPE output and a one-line summary. Exit status 0 when it ends normally, 1
-//! on a runtime error, 2 for bad usage or a file (program, robot, cell) that does not load.
+//! `rpl run FILE... [--program P] [--robot R] [--cell C] [--trace T.csv] [--events E.jsonl]
+//! [--dt S] [--servo ideal|pid]`: loads every module into one program memory (as the V+
+//! monitor's LOAD does), runs a program on the simulated arm in a cell (default: the
+//! block-tower cell), prints its TYPE output and a one-line summary. A program with a syntax
+//! error is reported and kept as not executable; the others run. Exit status 0 when the run
+//! ends normally, 1 on a runtime error, 2 for bad usage or a file (module, robot, cell) that
+//! does not load, or a program to run that is not executable.
 
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
@@ -9,7 +12,7 @@ use std::path::PathBuf;
 use super::{Status, eprint_diagnostic};
 use crate::cell::{DEFAULT_CELL, load_cell};
 use crate::fsutil::write_atomic;
-use crate::interp::{EngineOptions, Finish, Host, RunOutcome, load};
+use crate::interp::{EngineOptions, Finish, Host, ModuleText, RunOutcome, load_modules};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 use crate::sim::{
     EventFile, ServoMode, SharedBuffer, SyncBuffer, TraceFile, TraceSink, TraceThread,
@@ -29,9 +32,12 @@ pub const STEP_BUDGET: u64 = 50_000_000;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The module file (`.rpl`, or `.v2` in V+ module format)
-    pub file: PathBuf,
-    /// The program to run (default: the first in the file)
+    /// The module files (`.rpl`, or `.v2` in V+ module format), loaded in order into one
+    /// memory; a last word that is not a file names the program to run (as `--program`)
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    /// The program to run (default: the first program of the first file)
+    #[arg(long)]
     pub program: Option<String>,
     /// A built-in robot's name (see `rpl robots`) or a robot file
     #[arg(long, default_value = DEFAULT_ROBOT)]
@@ -98,14 +104,18 @@ pub fn run(args: Args) -> Status {
         );
         return Status::BadInput;
     }
-    let name = args.file.display().to_string();
-    let source = match std::fs::read(&args.file) {
-        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-        Err(err) => {
-            eprintln!("rpl run: cannot read {name}: {err}");
-            return Status::BadInput;
+    let (files, program) = files_and_program(&args.files, args.program.clone());
+    let mut sources = Vec::new();
+    for path in &files {
+        let name = path.display().to_string();
+        match std::fs::read(path) {
+            Ok(bytes) => sources.push((name, String::from_utf8_lossy(&bytes).into_owned())),
+            Err(err) => {
+                eprintln!("rpl run: cannot read {name}: {err}");
+                return Status::BadInput;
+            }
         }
-    };
+    }
     let robot = match load_robot(&args.robot) {
         Ok(robot) => robot,
         Err(err) => {
@@ -116,7 +126,7 @@ pub fn run(args: Args) -> Status {
     let cell_name = args
         .cell
         .clone()
-        .unwrap_or_else(|| default_cell_for(&args.file));
+        .unwrap_or_else(|| default_cell_for(&files[0]));
     let cell = match load_cell(&cell_name) {
         Ok(cell) => cell,
         Err(err) => {
@@ -127,17 +137,22 @@ pub fn run(args: Args) -> Status {
     let joints = robot.dof();
     let mut options = EngineOptions::default();
     options.controller.plan.dt = args.dt;
-    let (mut engine, parse) = match load(&source, &name, robot, options) {
-        Ok(loaded) => loaded,
-        Err(parse) => {
-            for diagnostic in &parse.diagnostics {
-                eprint_diagnostic(&diagnostic.with_source(&name, &source));
-            }
-            return Status::BadInput;
+    let texts: Vec<ModuleText<'_>> = sources
+        .iter()
+        .map(|(name, source)| ModuleText { source, name })
+        .collect();
+    let (mut engine, loaded) = load_modules(&texts, robot, options);
+    let mut not_executable = Vec::new();
+    for ((name, source), module) in sources.iter().zip(&loaded) {
+        for diagnostic in &module.parse.diagnostics {
+            eprint_diagnostic(&diagnostic.with_source(name, source));
         }
-    };
-    for warning in &parse.diagnostics {
-        eprint_diagnostic(&warning.with_source(&name, &source));
+        for duplicate in &module.duplicates {
+            eprintln!(
+                "rpl run: {name}: program {duplicate} is already loaded from an earlier definition; this one is not loaded"
+            );
+        }
+        not_executable.extend(module.not_executable.iter().cloned());
     }
     engine.controller_mut().set_cell(cell);
     let servo = match args.servo {
@@ -178,9 +193,15 @@ pub fn run(args: Args) -> Status {
             .controller_mut()
             .set_event_sink(Box::new(EventFile::new(events_buffer.clone())));
     }
-    if let Err(err) = engine.start(args.program.as_deref(), Vec::new()) {
+    if let Err(err) = engine.start(program.as_deref(), Vec::new()) {
         eprint_diagnostic(&err);
         return Status::BadInput;
+    }
+    if !not_executable.is_empty() {
+        eprintln!(
+            "rpl run: not executable (syntax errors above): {}; the other programs run",
+            not_executable.join(", ")
+        );
     }
     let mut host = Terminal;
     let outcome = loop {
@@ -236,6 +257,24 @@ pub fn run(args: Args) -> Status {
         controller.path_length()
     ));
     status
+}
+
+/// The module files and the program to run: `--program`, else a last word that is not a file
+/// (the form `rpl run FILE PROGRAM`).
+fn files_and_program(words: &[String], program: Option<String>) -> (Vec<PathBuf>, Option<String>) {
+    let mut files: Vec<PathBuf> = words.iter().map(PathBuf::from).collect();
+    if program.is_none()
+        && files.len() >= 2
+        && let Some(last) = files.last()
+        && !last.exists()
+        && last.extension().is_none()
+        && last.components().count() == 1
+    {
+        let name = words[words.len() - 1].clone();
+        files.pop();
+        return (files, Some(name));
+    }
+    (files, program)
 }
 
 /// Writes to stdout, ignoring a closed stdout (`rpl run prog | head`): the program still runs to

@@ -5,6 +5,10 @@
 //! a frame with an index. Simple statements are kept as they are; blocks become tests and jumps.
 
 use std::collections::HashMap;
+use std::rc::Rc;
+use std::sync::Arc;
+
+use miette::NamedSource;
 
 use crate::ast::{ClauseLine, Expr, LabelRef, Param, Program, Span, Stmt, StmtKind, Target};
 
@@ -96,9 +100,48 @@ pub struct CompiledProgram {
     pub labels: HashMap<u32, usize>,
     /// Number of FOR loops (each has a slot for its bounds).
     pub for_slots: usize,
+    /// The module text the program's spans point into, named by its file, for diagnostics.
+    pub source: Arc<NamedSource<String>>,
+    /// Line starts of `source`.
+    pub lines: Rc<LineIndex>,
+    /// How many syntax errors the program has: a program with any is not executable (V+
+    /// marks it so on LOAD); calling or starting it is `rpl::runtime::not_executable`.
+    pub syntax_errors: usize,
 }
 
-/// Compiles one program.
+/// Where a module's programs come from: its text and name, shared by all its programs.
+#[derive(Debug, Clone)]
+pub struct ModuleSource {
+    /// The text, named by its file.
+    pub source: Arc<NamedSource<String>>,
+    /// Its line starts.
+    pub lines: Rc<LineIndex>,
+}
+
+impl ModuleSource {
+    /// The source of `text`, shown as `file_name` in diagnostics.
+    pub fn new(text: &str, file_name: &str) -> Self {
+        ModuleSource {
+            source: Arc::new(NamedSource::new(file_name, text.to_string())),
+            lines: Rc::new(LineIndex::new(text)),
+        }
+    }
+}
+
+/// Compiles one program of `module`, which has `syntax_errors` syntax errors inside it.
+pub fn compile_in(
+    program: &Program,
+    module: &ModuleSource,
+    syntax_errors: usize,
+) -> CompiledProgram {
+    let mut compiled = compile(program, &module.lines);
+    compiled.source = module.source.clone();
+    compiled.lines = module.lines.clone();
+    compiled.syntax_errors = syntax_errors;
+    compiled
+}
+
+/// Compiles one program (no source attached: diagnostics show no text).
 pub fn compile(program: &Program, lines: &LineIndex) -> CompiledProgram {
     let mut c = Compiler {
         lines,
@@ -116,6 +159,9 @@ pub fn compile(program: &Program, lines: &LineIndex) -> CompiledProgram {
         code: c.code,
         labels: c.labels,
         for_slots: c.for_slots,
+        source: Arc::new(NamedSource::new("", String::new())),
+        lines: Rc::new(LineIndex::default()),
+        syntax_errors: 0,
     }
 }
 

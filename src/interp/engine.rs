@@ -13,9 +13,9 @@ use std::sync::Arc;
 
 use miette::NamedSource;
 
-use crate::ast::{Item, Module, Span, Stmt, StmtKind};
+use crate::ast::{Module, Span, Stmt, StmtKind};
 use crate::geometry::Pose;
-use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op, compile};
+use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op};
 use crate::interp::functions::SplitMix64;
 use crate::interp::host::Host;
 use crate::interp::runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
@@ -232,35 +232,16 @@ impl Engine {
         robot: Robot,
         options: EngineOptions,
     ) -> Self {
-        let lines = LineIndex::new(source);
-        let mut programs = HashMap::new();
-        let mut program_order = Vec::new();
-        let mut globals = VarTable::new();
-        for item in &module.items {
-            match item {
-                Item::Program(program) => {
-                    let key = program.name.key.clone();
-                    if let std::collections::hash_map::Entry::Vacant(slot) =
-                        programs.entry(key.clone())
-                    {
-                        program_order.push(key);
-                        slot.insert(Rc::new(compile(program, &lines)));
-                    }
-                }
-                Item::Data(section) => crate::interp::data::load_section(section, &mut globals),
-                _ => {}
-            }
-        }
-        Engine {
-            programs,
-            program_order,
-            globals,
+        let mut engine = Engine {
+            programs: HashMap::new(),
+            program_order: Vec::new(),
+            globals: VarTable::new(),
             locals: HashMap::new(),
             frames: Vec::new(),
             controller: Controller::new(robot, options.controller),
             rng: SplitMix64::new(options.seed),
             source: Arc::new(NamedSource::new(file_name, source.to_string())),
-            lines,
+            lines: LineIndex::new(source),
             wait: None,
             state: RunState::Idle,
             pause_requested: false,
@@ -277,7 +258,9 @@ impl Engine {
             timers: Default::default(),
             task_errors: [TaskError::default(); TASK_COUNT],
             current_task: 0,
-        }
+        };
+        engine.add_module(module, source, file_name, &[]);
+        engine
     }
 
     /// The latest error of task `task` (-1: the current task), `None` for a number that is
@@ -377,6 +360,9 @@ impl Engine {
                 Span::at(0),
             ));
         };
+        if compiled.syntax_errors > 0 {
+            return Err(self.not_executable(&compiled, Span::at(0)));
+        }
         if args.len() > compiled.params.len() {
             return Err(RuntimeError::new(
                 RuntimeErrorKind::ArgumentCount {
@@ -585,6 +571,9 @@ impl Engine {
         let line = self.lines.line(stmt.span.start);
         let program = Rc::new(CompiledProgram {
             name: "(immediate)".into(),
+            source: self.source.clone(),
+            lines: Rc::new(self.lines.clone()),
+            syntax_errors: 0,
             params: Vec::new(),
             code: vec![
                 Instr {
@@ -815,13 +804,19 @@ impl Engine {
 
     /// Adds the place to an error.
     fn locate(&self, err: RuntimeError) -> RuntimeError {
-        let program = self
-            .frames
-            .last()
-            .map(|f| f.program.name.clone())
-            .unwrap_or_default();
-        let line = self.lines.line(err.span.start);
-        err.located(self.source.clone(), line, &program, self.call_chain())
+        // Spans point into the module text of the program running (modules loaded together
+        // each keep their own text); without a program, into the engine's first module.
+        match self.frames.last() {
+            Some(frame) => {
+                let line = frame.program.lines.line(err.span.start);
+                let source = frame.program.source.clone();
+                err.located(source, line, &frame.program.name, self.call_chain())
+            }
+            None => {
+                let line = self.lines.line(err.span.start);
+                err.located(self.source.clone(), line, "", self.call_chain())
+            }
+        }
     }
 
     /// Stops the run with `err`: the arm brakes to a stop where it is, an `error` event is

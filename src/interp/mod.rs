@@ -24,10 +24,12 @@ pub mod engine;
 mod exec;
 pub mod host;
 pub mod load;
+pub mod memory;
 pub mod runtime_error;
 pub mod scope;
 
 pub use engine::{Engine, EngineOptions, Finish, RunOutcome, StepOutcome};
 pub use host::{BufferHost, Host};
 pub use load::load;
+pub use memory::{LoadedModule, ModuleText, load_modules};
 pub use runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};

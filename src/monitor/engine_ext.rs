@@ -12,7 +12,7 @@ use miette::NamedSource;
 
 use crate::ast::{DataSection, Item, Module};
 use crate::interp::Engine;
-use crate::interp::compile::{LineIndex, compile};
+use crate::interp::compile::{LineIndex, ModuleSource, compile_in};
 use crate::interp::scope::Var;
 use crate::interp::value::Value;
 
@@ -31,8 +31,16 @@ impl Engine {
     /// Replaces every loaded program with those of `module` (parsed from `source`, named
     /// `file_name` in diagnostics). Globals, the arm and the clock are kept. The engine must
     /// not be running a program (the monitor checks).
-    pub fn replace_programs(&mut self, module: &Module, source: &str, file_name: &str) {
+    /// Programs containing one of the `diagnostics`' errors are not executable.
+    pub fn replace_programs(
+        &mut self,
+        module: &Module,
+        source: &str,
+        file_name: &str,
+        diagnostics: &[crate::parser::SyntaxError],
+    ) {
         let lines = LineIndex::new(source);
+        let text = ModuleSource::new(source, file_name);
         let mut programs = HashMap::new();
         let mut order = Vec::new();
         for item in &module.items {
@@ -41,7 +49,15 @@ impl Engine {
                 if let std::collections::hash_map::Entry::Vacant(slot) = programs.entry(key.clone())
                 {
                     order.push(key);
-                    slot.insert(Rc::new(compile(program, &lines)));
+                    let errors = diagnostics
+                        .iter()
+                        .filter(|d| {
+                            d.is_error()
+                                && d.span.start >= program.span.start
+                                && d.span.start < program.span.end.max(program.span.start + 1)
+                        })
+                        .count();
+                    slot.insert(Rc::new(compile_in(program, &text, errors)));
                 }
             }
         }

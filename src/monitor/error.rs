@@ -100,19 +100,24 @@ pub enum MonitorError {
         /// The system's message.
         message: String,
     },
-    /// A file or program entry with syntax errors (the errors are printed before this).
-    #[error("*{what} not loaded*: {count} syntax error{plural}")]
+    /// A file or program entry with syntax errors (the errors are printed before this): its
+    /// programs with errors are kept as not executable, the rest is loaded (V+ LOAD).
+    #[error("*Program not executable*: {what}: {count} syntax error{plural}{programs}")]
     #[diagnostic(
-        code(rpl::monitor::not_loaded),
-        help("fix the errors shown above and try again; nothing was changed")
+        code(rpl::monitor::not_executable),
+        help(
+            "fix the errors shown above and enter or LOAD the program again; until then EXECUTE or CALL of it stops with rpl::runtime::not_executable, and the rest of the file is loaded"
+        )
     )]
-    NotLoaded {
+    NotExecutable {
         /// What was being loaded.
         what: String,
         /// How many errors.
         count: usize,
         /// "s" or "".
         plural: &'static str,
+        /// " in a, b" naming the programs kept as not executable, or "".
+        programs: String,
     },
     /// No help for a topic.
     #[error("*No help for* `{topic}`")]

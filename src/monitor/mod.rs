@@ -350,19 +350,19 @@ impl Session {
                 self.warning(out, &with);
             }
         }
-        if errors > 0 {
-            // The syntax errors were counted above; this summary is not another error.
-            out.errors -= 1;
-            self.error(
-                out,
-                &MonitorError::NotLoaded {
-                    what: what.to_string(),
-                    count: errors,
-                    plural: if errors == 1 { "" } else { "s" },
-                },
-            );
-            return false;
-        }
+        let error_spans: Vec<crate::ast::Span> = parse
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.span)
+            .collect();
+        let has_error = |program: &crate::ast::Program| {
+            error_spans.iter().any(|span| {
+                span.start >= program.span.start
+                    && span.start < program.span.end.max(program.span.start + 1)
+            })
+        };
+        let mut broken = Vec::new();
         // A new program definition drops a stopped run of the old one.
         let defines_programs = parse
             .module
@@ -380,7 +380,19 @@ impl Session {
                         items: vec![Item::Program(program.clone())],
                         span: program.span,
                     };
-                    let text = crate::format::print_module(&single, source);
+                    // A program with syntax errors is kept as written (the formatter refuses
+                    // it), closed with `.END` if it had none, and is not executable.
+                    let text = if has_error(program) {
+                        let mut text = program.span.text(source).trim_end().to_string();
+                        if program.end.is_none() {
+                            text.push_str("\n.END");
+                        }
+                        text.push('\n');
+                        broken.push(program.name.text.to_ascii_lowercase());
+                        text
+                    } else {
+                        crate::format::print_module(&single, source)
+                    };
                     let stored = StoredProgram {
                         name: program.name.text.to_ascii_lowercase(),
                         key: program.name.key.clone(),
@@ -400,6 +412,24 @@ impl Session {
             }
         }
         self.rebuild_memory();
+        if errors > 0 {
+            // The syntax errors were counted above; this summary is not another error.
+            out.errors -= 1;
+            self.error(
+                out,
+                &MonitorError::NotExecutable {
+                    what: what.to_string(),
+                    count: errors,
+                    plural: if errors == 1 { "" } else { "s" },
+                    programs: if broken.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; not executable: {}", broken.join(", "))
+                    },
+                },
+            );
+            return false;
+        }
         true
     }
 
@@ -415,7 +445,7 @@ impl Session {
         }
         let parse = crate::parser::parse(&self.memory);
         self.engine
-            .replace_programs(&parse.module, &self.memory, MEMORY_NAME);
+            .replace_programs(&parse.module, &self.memory, MEMORY_NAME, &parse.diagnostics);
     }
 
     /// The program and step number (0 = the `.PROGRAM` line) of a line of the memory, and

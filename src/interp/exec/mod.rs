@@ -583,6 +583,9 @@ impl Engine {
                 name.span,
             ));
         };
+        if callee.syntax_errors > 0 {
+            return Err(self.not_executable(&callee, name.span));
+        }
         if args.len() > callee.params.len() {
             let extra = args[callee.params.len()..]
                 .iter()

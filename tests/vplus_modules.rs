@@ -1,0 +1,202 @@
+//! Several modules in one program memory (`rpl run a.v2 b.v2 --program P`, `rpl check a b`),
+//! a module whose broken program does not sink the rest, and module files as Adept tools
+//! write them (CR LF line ends, a form feed after each program, a final SUB character).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use rpl::interp::{BufferHost, EngineOptions, ModuleText, RunOutcome, load_modules};
+use rpl::robot::load_robot;
+
+fn rpl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(args)
+        .output()
+        .expect("run rpl")
+}
+
+fn module(name: &str) -> String {
+    format!("{}/tests/vplus/modules/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("vplus_modules");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn two_modules_share_one_memory_of_programs_and_globals() {
+    let setup = module("cell_setup.v2");
+    let main = module("cell_main.v2");
+    let out = rpl(&[
+        "run",
+        &setup,
+        &main,
+        "--program",
+        "cell.main",
+        "--cell",
+        "empty",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    // The setup module's data section (approach.height) and programs serve the main module.
+    assert!(
+        text.starts_with("setup: 50 mm approach\nplaced 2 parts\n"),
+        "{text}"
+    );
+    // Each cycle: APPRO, MOVES, DEPARTS twice (pick and place): 6 motions a part.
+    assert!(text.contains("12 motions"), "{text}");
+    // The order of the files does not matter to the calls.
+    let out = rpl(&[
+        "run",
+        &main,
+        &setup,
+        "--program",
+        "cell.main",
+        "--cell",
+        "empty",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    // Without --program the first program of the first file runs.
+    let out = rpl(&["run", &setup, &main, "--cell", "empty"]);
+    assert_eq!(stdout(&out).lines().next(), Some("setup: 50 mm approach"));
+    // Checked together, the main module's calls resolve in the setup module.
+    let out = rpl(&["check", &setup, &main, "--syntax-only"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    // Alone, they do not.
+    let out = rpl(&["check", &main, "--syntax-only"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("rpl::check::undefined_program"));
+}
+
+#[test]
+fn a_broken_program_is_not_executable_and_the_rest_runs() {
+    let file = module("bad_program.v2");
+    let out = rpl(&["run", &file, "--cell", "empty"]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    // The syntax errors are shown, the good program runs until it calls the broken one.
+    assert!(err.contains("rpl::syntax::operand_count"), "{err}");
+    assert!(err.contains("rpl::syntax::unclosed_block"), "{err}");
+    assert!(
+        err.contains("not executable (syntax errors above): helper.bad"),
+        "{err}"
+    );
+    assert_eq!(stdout(&out).lines().next(), Some("helper.ok gave 6"));
+    assert!(err.contains("rpl::runtime::not_executable"), "{err}");
+    assert!(
+        err.contains("bad_program.v2:6:10"),
+        "the error is at the CALL: {err}"
+    );
+    // Another program of the module runs alone.
+    let out = rpl(&["run", &file, "--program", "other", "--cell", "empty"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout(&out).starts_with("other runs\n"));
+    // Starting the broken one is refused like a bad input file.
+    let out = rpl(&["run", &file, "--program", "helper.bad", "--cell", "empty"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("rpl::runtime::not_executable"));
+}
+
+#[test]
+fn check_reports_the_syntax_errors_and_still_checks_the_other_programs() {
+    let out = rpl(&["check", &module("bad_program.v2")]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(err.contains("rpl::syntax::operand_count"), "{err}");
+    assert!(err.contains("rpl::syntax::unclosed_block"), "{err}");
+    // helper.ok's call of a program that exists nowhere is found although the module has
+    // syntax errors elsewhere; main's call of helper.bad is not reported as undefined.
+    assert!(err.contains("rpl::check::undefined_program"), "{err}");
+    assert_eq!(
+        err.matches("rpl::check::undefined_program").count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("no.such.program"), "{err}");
+}
+
+#[test]
+fn modules_as_adept_tools_write_them_load_unchanged() {
+    // CR LF line ends, a form feed after each program's .END, a SUB at the end of the file.
+    let text = ".PROGRAM first()\r\n\tTYPE \"first\"\r\n\tCALL second(2)\r\n.END\r\n\x0c\
+                .PROGRAM second(n)\r\n\tTYPE \"second \", n * factor\r\n.END\r\n\x0c\
+                .REALS\r\n factor 21\r\n.END\r\n\x1a";
+    let path = scratch("adept.v2");
+    std::fs::write(&path, text).unwrap();
+    let path = path.to_str().unwrap();
+    let out = rpl(&["run", path, "--cell", "empty"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stdout(&out).starts_with("first\nsecond 42\n"),
+        "{}",
+        stdout(&out)
+    );
+    let out = rpl(&["check", path]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout(&out).contains("ok"), "{}", stdout(&out));
+}
+
+#[test]
+fn the_library_loads_modules_into_one_engine() {
+    let setup = std::fs::read_to_string(module("cell_setup.v2")).unwrap();
+    let main = std::fs::read_to_string(module("cell_main.v2")).unwrap();
+    let bad = std::fs::read_to_string(module("bad_program.v2")).unwrap();
+    let texts = [
+        ModuleText {
+            source: &setup,
+            name: "cell_setup.v2",
+        },
+        ModuleText {
+            source: &main,
+            name: "cell_main.v2",
+        },
+        ModuleText {
+            source: &bad,
+            name: "bad_program.v2",
+        },
+    ];
+    let (mut engine, loaded) = load_modules(
+        &texts,
+        load_robot("puma560").unwrap(),
+        EngineOptions::default(),
+    );
+    assert_eq!(loaded.len(), 3);
+    assert!(loaded[0].not_executable.is_empty() && loaded[1].not_executable.is_empty());
+    assert_eq!(loaded[2].not_executable, ["helper.bad"]);
+    assert_eq!(engine.is_executable("helper.bad"), Some(false));
+    assert_eq!(engine.is_executable("HELPER.OK"), Some(true));
+    assert_eq!(engine.is_executable("nothing"), None);
+    assert_eq!(
+        engine.program_names()[..2],
+        ["cell.setup".to_string(), "pick.part".to_string()]
+    );
+    engine.start(Some("cell.main"), Vec::new()).unwrap();
+    let mut host = BufferHost::default();
+    let outcome = engine.run_to_end(&mut host, 5_000_000);
+    assert!(matches!(outcome, RunOutcome::Finished(_)), "{outcome:?}");
+    assert_eq!(host.lines, ["setup: 50 mm approach", "placed 2 parts"]);
+    // A program defined twice: the first definition stays.
+    let twice = ".PROGRAM cell.main()\n    TYPE \"again\"\n.END\n";
+    let (_, loaded) = load_modules(
+        &[
+            texts[1],
+            ModuleText {
+                source: twice,
+                name: "twice.v2",
+            },
+        ],
+        load_robot("puma560").unwrap(),
+        EngineOptions::default(),
+    );
+    assert_eq!(loaded[1].duplicates, ["cell.main"]);
+}
