@@ -76,7 +76,7 @@ cases! {
     unterminated_string: program("    TYPE \"hello") => ["unterminated_string"];
     unknown_function: program("    x = SINN(30)") => ["unknown_function"];
     unsupported_function: program("    IF PENDANT(1) THEN 10") => ["unsupported_function"];
-    unsupported_statement_warning: program("    ATTACH ()\n    MOVE a") => ["unsupported_statement"];
+    unsupported_statement_warning: program("    MOVET p, 50\n    MOVE a") => ["unsupported_statement"];
     movec_missing_target: program("    MOVEC via") => ["operand_count"];
     drive_extra_operand: program("    DRIVE 1, 20, 50, 7") => ["operand_count"];
     modifier_on_move: program("    MOVE p ALWAYS") => ["invalid_modifier"];
