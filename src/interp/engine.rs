@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use miette::NamedSource;
 
-use crate::ast::{Module, Span, Stmt, StmtKind};
+use crate::ast::{Module, Span, StmtKind};
 use crate::geometry::Pose;
 use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op};
 use crate::interp::functions::SplitMix64;
@@ -162,7 +162,7 @@ pub(crate) struct Reaction {
 }
 
 #[derive(Debug, Clone)]
-enum RunState {
+pub(crate) enum RunState {
     Idle,
     Running,
     Paused,
@@ -182,8 +182,8 @@ pub struct Engine {
     pub(crate) source: Arc<NamedSource<String>>,
     pub(crate) lines: LineIndex,
     pub(crate) wait: Option<Wait>,
-    state: RunState,
-    pause_requested: bool,
+    pub(crate) state: RunState,
+    pub(crate) pause_requested: bool,
     pub(crate) options: EngineOptions,
     pub(crate) error_trap: Option<String>,
     pub(crate) reactions: Vec<Reaction>,
@@ -191,13 +191,13 @@ pub struct Engine {
     pub(crate) triggered: bool,
     /// The span of the statement of the last motion started, where a collision is reported.
     pub(crate) motion_span: Span,
-    steps: u64,
+    pub(crate) steps: u64,
     /// The call stack of a run that failed, kept for the monitor's RETRY and PROCEED.
-    failed_frames: Vec<Frame>,
+    pub(crate) failed_frames: Vec<Frame>,
     /// While [`Engine::execute_statement_now`] runs: the depth of the call stack below the
     /// immediate statement's frame. An error above it ends the statement only, never the
     /// (paused) program underneath.
-    immediate_base: Option<usize>,
+    pub(crate) immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
     /// The system timers (TIMER), shared by every task.
@@ -547,122 +547,6 @@ impl Engine {
         outcome
     }
 
-    /// Runs one statement at once, as the monitor's `DO`: to completion, waiting for its
-    /// motion. Variables resolve in the current frame (when a program is paused) or globally.
-    pub fn execute_statement_now(
-        &mut self,
-        stmt: &Stmt,
-        host: &mut dyn Host,
-    ) -> Result<(), RuntimeError> {
-        if matches!(
-            stmt.kind,
-            StmtKind::If { .. }
-                | StmtKind::While { .. }
-                | StmtKind::DoUntil { .. }
-                | StmtKind::For { .. }
-                | StmtKind::Case { .. }
-        ) {
-            return Err(RuntimeError::new(
-                RuntimeErrorKind::Unsupported {
-                    keyword: "a block statement as an immediate command".into(),
-                },
-                stmt.span,
-            ));
-        }
-        let line = self.lines.line(stmt.span.start);
-        let program = Rc::new(CompiledProgram {
-            name: "(immediate)".into(),
-            source: self.source.clone(),
-            lines: Rc::new(self.lines.clone()),
-            syntax_errors: 0,
-            params: Vec::new(),
-            code: vec![
-                Instr {
-                    op: Op::Stmt(Box::new(stmt.clone())),
-                    span: stmt.span,
-                    line,
-                },
-                Instr {
-                    op: Op::End,
-                    span: stmt.span,
-                    line,
-                },
-            ],
-            labels: HashMap::new(),
-            for_slots: 0,
-        });
-        let saved_state = std::mem::replace(&mut self.state, RunState::Running);
-        let saved_wait = self.wait.take();
-        let depth = self.frames.len();
-        let vars = self
-            .frames
-            .last()
-            .map(|f| f.vars.clone())
-            .unwrap_or_default();
-        self.frames.push(Frame {
-            program,
-            key: "(immediate)".into(),
-            pc: 0,
-            vars,
-            for_state: Vec::new(),
-            called_from: None,
-            saved_priority: None,
-            resume_wait: None,
-        });
-        let mut result = Ok(());
-        let mut steps_left = IMMEDIATE_STEP_BUDGET;
-        let outer_base = self.immediate_base.replace(depth);
-        while self.frames.len() > depth {
-            // A statement that never ends (WAIT on a condition that never holds, CALL of an
-            // endless program) must not hang the monitor.
-            if steps_left == 0 {
-                let budget = IMMEDIATE_STEP_BUDGET;
-                result = Err(self.locate(RuntimeError::new(
-                    RuntimeErrorKind::StepBudget { budget },
-                    stmt.span,
-                )));
-                self.abort_motion_now();
-                self.frames.truncate(depth);
-                break;
-            }
-            steps_left -= 1;
-            let top = self.frames.last().expect("pushed above");
-            let at_end = matches!(top.program.code[top.pc].op, Op::End);
-            if at_end && self.wait.is_none() && !self.controller.is_busy() {
-                self.frames.pop();
-                break;
-            }
-            match self.step(host) {
-                StepOutcome::Error(err) => {
-                    // `handle_error` has already dropped the immediate frames (only those).
-                    result = Err(*err);
-                    break;
-                }
-                StepOutcome::Finished(_) | StepOutcome::Paused { .. } => break,
-                _ => {}
-            }
-        }
-        self.immediate_base = outer_base;
-        if !self.type_pending.is_empty() {
-            host.type_line(&std::mem::take(&mut self.type_pending));
-        }
-        self.wait = saved_wait;
-        // Success or failure, the program underneath is as it was: paused stays paused (and
-        // resumable), running goes on running.
-        self.state = saved_state;
-        result
-    }
-
-    /// Brakes the motion in progress to a stop (the periods of the stop pass now).
-    fn abort_motion_now(&mut self) {
-        let line = self.current_line().unwrap_or(0);
-        self.controller.abort_motion("abort", line);
-        while self.controller.is_moving() {
-            self.controller.tick(line);
-        }
-        self.controller.take_collision();
-    }
-
     pub(crate) fn here_span(&self) -> Span {
         self.frames
             .last()
@@ -804,7 +688,7 @@ impl Engine {
     }
 
     /// Adds the place to an error.
-    fn locate(&self, err: RuntimeError) -> RuntimeError {
+    pub(crate) fn locate(&self, err: RuntimeError) -> RuntimeError {
         // Spans point into the module text of the program running (modules loaded together
         // each keep their own text); without a program, into the engine's first module.
         match self.frames.last() {
@@ -937,17 +821,5 @@ impl Engine {
     /// The current tool pose (`HERE`).
     pub fn here(&self) -> Pose {
         self.controller.here()
-    }
-}
-
-impl Engine {
-    /// Evaluates an expression now, outside any program (the monitor, `rpl eval`); errors are
-    /// placed in this engine's source.
-    pub fn evaluate_now(
-        &mut self,
-        expr: &crate::ast::Expr,
-        _host: &mut dyn Host,
-    ) -> Result<Value, RuntimeError> {
-        self.eval(expr).map_err(|err| self.locate(err))
     }
 }

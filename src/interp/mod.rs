@@ -23,6 +23,7 @@ pub mod data;
 pub mod engine;
 mod exec;
 pub mod host;
+mod immediate;
 pub mod load;
 pub mod memory;
 pub mod runtime_error;
