@@ -107,6 +107,8 @@ pub struct CompiledProgram {
     /// How many syntax errors the program has: a program with any is not executable (V+
     /// marks it so on LOAD); calling or starting it is `rpl::runtime::not_executable`.
     pub syntax_errors: usize,
+    /// The 1-based line of its `.PROGRAM` (V+ numbers the steps from it).
+    pub first_line: u32,
 }
 
 /// Where a module's programs come from: its text and name, shared by all its programs.
@@ -162,6 +164,7 @@ pub fn compile(program: &Program, lines: &LineIndex) -> CompiledProgram {
         source: Arc::new(NamedSource::new("", String::new())),
         lines: Rc::new(LineIndex::default()),
         syntax_errors: 0,
+        first_line: lines.line(program.span.start),
     }
 }
 

@@ -123,6 +123,14 @@ pub(crate) enum Wait {
     Delay { until_tick: u64 },
     /// OPENI / CLOSEI / RELAXI: the jaws.
     Gripper,
+    /// WAIT.EVENT: until the task's event is set (`for_event`) or the control period
+    /// `until_tick` (a timeout) is reached.
+    Event {
+        for_event: bool,
+        until_tick: Option<u64>,
+    },
+    /// ATTACH of the robot another task holds: until it is free.
+    Attach,
     /// GRASP: the jaws, then the check.
     Grasp {
         minimum: f64,
@@ -206,6 +214,12 @@ pub struct Engine {
     pub(crate) task_errors: [TaskError; TASK_COUNT],
     /// The task whose state the engine's fields hold (the running one).
     pub(crate) current_task: usize,
+    /// Every task's parked state (the current one's is in the fields above) and information.
+    pub(crate) tasks: Vec<crate::interp::tasks::TaskSlot>,
+    /// The task the robot is attached to (task 0 from the start).
+    pub(crate) robot_owner: Option<usize>,
+    /// The task scheduler's state.
+    pub(crate) scheduler: crate::interp::tasks::Scheduler,
 }
 
 /// Tasks 0..27, as a V+ controller with the V+ Extensions has (V+ Language User's Guide,
@@ -258,6 +272,9 @@ impl Engine {
             timers: Default::default(),
             task_errors: [TaskError::default(); TASK_COUNT],
             current_task: 0,
+            tasks: crate::interp::tasks::new_slots(),
+            robot_owner: Some(0),
+            scheduler: Default::default(),
         };
         engine.add_module(module, source, file_name, &[]);
         engine
@@ -341,6 +358,8 @@ impl Engine {
     /// `SPEED 100 ALWAYS`. Writes the trace row at the current time. Variables, the arm and the
     /// clock keep their state from earlier runs of the same engine (the monitor's EXECUTE).
     pub fn start(&mut self, program: Option<&str>, args: Vec<Value>) -> Result<(), RuntimeError> {
+        // A run starts in task 0, which attaches the robot; tasks of an earlier run are over.
+        self.switch_task(0);
         let key = match program {
             Some(name) => name.to_ascii_lowercase(),
             None => self.program_order.first().cloned().ok_or_else(|| {
@@ -394,6 +413,11 @@ impl Engine {
         self.wait = None;
         self.priority = 0;
         self.state = RunState::Running;
+        self.robot_owner = Some(0);
+        let info = &mut self.tasks[0].info;
+        info.program = Some(self.frames[0].key.clone());
+        info.cycles_left = 0;
+        info.event = false;
         // `SPEED 100 ALWAYS` is assumed at each program start (spec section 3); the monitor
         // speed is the caller's and stays.
         let settings = self.controller.settings_mut();
@@ -407,6 +431,11 @@ impl Engine {
     /// paused (the motion in progress is frozen, not braked).
     pub fn pause(&mut self) {
         self.pause_requested = true;
+        for slot in &mut self.tasks {
+            if matches!(slot.parked.state, RunState::Running) {
+                slot.parked.pause_requested = true;
+            }
+        }
     }
 
     /// Resumes a paused program.
@@ -414,6 +443,12 @@ impl Engine {
         self.pause_requested = false;
         if matches!(self.state, RunState::Paused) {
             self.state = RunState::Running;
+        }
+        for slot in &mut self.tasks {
+            slot.parked.pause_requested = false;
+            if matches!(slot.parked.state, RunState::Paused) {
+                slot.parked.state = RunState::Running;
+            }
         }
     }
 
@@ -456,6 +491,16 @@ impl Engine {
         self.frames.clear();
         self.wait = None;
         self.state = RunState::Finished(Finish::Aborted);
+        // Every other task ends too.
+        for slot in &mut self.tasks {
+            if matches!(slot.parked.state, RunState::Running | RunState::Paused) {
+                slot.parked.frames.clear();
+                slot.parked.wait = None;
+                slot.parked.state = RunState::Finished(Finish::Aborted);
+            }
+            slot.info.cycles_left = 0;
+        }
+        self.scheduler.active = false;
     }
 
     /// Runs until the program ends, pauses or fails, or `budget` more steps have run
@@ -477,8 +522,26 @@ impl Engine {
         }
     }
 
-    /// Executes one step. See the module documentation.
+    /// Executes one step. See the module documentation. While several tasks run, the step is
+    /// one instruction of the task the scheduler picks, or the end of a control period
+    /// (`interp::tasks`).
     pub fn step(&mut self, host: &mut dyn Host) -> StepOutcome {
+        if self.scheduler.active && self.immediate_base.is_none() {
+            return self.schedule_step(host);
+        }
+        match self.step_task(host) {
+            StepOutcome::Finished(finish)
+                if self.immediate_base.is_none()
+                    && self.start_next_cycle(self.current_task, finish) =>
+            {
+                StepOutcome::Ran { line: 0 }
+            }
+            outcome => outcome,
+        }
+    }
+
+    /// One step of the current task.
+    pub(crate) fn step_task(&mut self, host: &mut dyn Host) -> StepOutcome {
         match &self.state {
             RunState::Idle => return StepOutcome::Finished(Finish::End),
             RunState::Finished(finish) => return StepOutcome::Finished(*finish),
@@ -504,7 +567,7 @@ impl Engine {
         }
         self.steps += 1;
         let result = match self.wait.take() {
-            Some(wait) => self.continue_wait(wait, instr, &program),
+            Some(wait) => self.continue_wait(wait, instr, &program, self.scheduler.after_tick),
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
                     self.tick(instr.line);
@@ -513,6 +576,14 @@ impl Engine {
                 self.execute(instr, &program, host)
             }
         };
+        if !self.robot_is_ours() {
+            // The robot's collisions and servo faults are its owner's.
+            let outcome = match result {
+                Ok(flow) => self.apply(flow, instr),
+                Err(err) => self.handle_error(err, instr),
+            };
+            return self.flush_type_pending(outcome, host);
+        }
         let result = match self.controller.take_collision() {
             Some(hit) => Err(RuntimeError::new(
                 RuntimeErrorKind::Collision {
@@ -536,7 +607,11 @@ impl Engine {
             Ok(flow) => self.apply(flow, instr),
             Err(err) => self.handle_error(err, instr),
         };
-        // A run that stops shows the text a `TYPE /N` left on its line.
+        self.flush_type_pending(outcome, host)
+    }
+
+    /// A run that stops shows the text a `TYPE /N` left on its line.
+    fn flush_type_pending(&mut self, outcome: StepOutcome, host: &mut dyn Host) -> StepOutcome {
         if !matches!(
             outcome,
             StepOutcome::Ran { .. } | StepOutcome::Waiting { .. }
@@ -554,8 +629,12 @@ impl Engine {
             .map_or(Span::at(0), |i| i.span)
     }
 
-    /// Instructions that wait for the motion in progress (and the jaws) before acting.
+    /// Instructions that wait for the motion in progress (and the jaws) before acting: only in
+    /// the task the robot is attached to.
     fn needs_idle_arm(&self, instr: &Instr) -> bool {
+        if !self.owns_robot() {
+            return false;
+        }
         match &instr.op {
             Op::Stmt(stmt) => {
                 matches!(
@@ -582,8 +661,15 @@ impl Engine {
     }
 
     /// One control period; the trace row belongs to `line` unless a motion is in progress.
-    pub(crate) fn tick(&mut self, line: u32) {
+    /// While several tasks run, the task yields instead (the scheduler ticks when every task
+    /// has): false then.
+    pub(crate) fn tick(&mut self, line: u32) -> bool {
+        if self.scheduler.active && self.immediate_base.is_none() {
+            self.scheduler.yield_request = Some(line);
+            return false;
+        }
         self.controller.tick(line);
+        true
     }
 
     pub(crate) fn jump_to_label(
@@ -695,7 +781,9 @@ impl Engine {
             Some(frame) => {
                 let line = frame.program.lines.line(err.span.start);
                 let source = frame.program.source.clone();
-                err.located(source, line, &frame.program.name, self.call_chain())
+                let mut err = err.located(source, line, &frame.program.name, self.call_chain());
+                err.task = self.current_task;
+                err
             }
             None => {
                 let line = self.lines.line(err.span.start);

@@ -40,6 +40,7 @@ impl Engine {
             source: self.source.clone(),
             lines: Rc::new(self.lines.clone()),
             syntax_errors: 0,
+            first_line: line,
             params: Vec::new(),
             code: vec![
                 Instr {

@@ -28,6 +28,7 @@ pub mod load;
 pub mod memory;
 pub mod runtime_error;
 pub mod scope;
+pub mod tasks;
 
 pub use engine::{Engine, EngineOptions, Finish, RunOutcome, StepOutcome};
 pub use host::{BufferHost, Host};

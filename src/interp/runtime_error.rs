@@ -312,6 +312,8 @@ pub struct RuntimeError {
     pub program: String,
     /// The calls that led there, outermost first.
     pub calls: Vec<CallSite>,
+    /// The task the program ran in (0 unless several tasks run).
+    pub task: usize,
     source: Option<Arc<NamedSource<String>>>,
 }
 
@@ -324,6 +326,7 @@ impl RuntimeError {
             line: 0,
             program: String::new(),
             calls: Vec::new(),
+            task: 0,
             source: None,
         }
     }
@@ -374,6 +377,9 @@ impl Diagnostic for RuntimeError {
                 text.push('\n');
             }
             text.push_str(&format!("in {} at line {}", self.program, self.line));
+            if self.task != 0 {
+                text.push_str(&format!(" (task {})", self.task));
+            }
             for call in self.calls.iter().rev() {
                 text.push_str(&format!(
                     "\ncalled from {} at line {}",

@@ -172,6 +172,23 @@ impl Session {
             controller.motions(),
             controller.robot().name
         ));
+        // The program tasks, once a program has started one besides task 0.
+        let tasks = self.engine.task_statuses();
+        if tasks.iter().any(|task| task.task != 0) {
+            for task in tasks {
+                let at = match task.line {
+                    Some(line) if task.code >= 2 => format!(" at {}", self.describe_line(line)),
+                    _ => String::new(),
+                };
+                out.line(format!(
+                    "Task {:>2}: {:<16} {}{at}{}",
+                    task.task,
+                    task.program.as_deref().unwrap_or("(none)"),
+                    task.state,
+                    if task.robot { "   robot attached" } else { "" }
+                ));
+            }
+        }
     }
 }
 

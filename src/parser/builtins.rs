@@ -94,22 +94,22 @@ builtins! {
     Time => "$TIME", 0, Some(2), "`$TIME(date, time)`: date and time as `dd-mmm-yy hh:mm:ss`";
     Last => "LAST", 1, Some(1), "`LAST(a[])`: the highest index of the array with a defined element, -1 if none";
     Decode => "$DECODE", 2, Some(3), "`$DECODE($var, $breaks, mode)`: takes the leading substring off $var and returns it";
+    Task => "TASK", 0, Some(2), "`TASK(select, task)`: 0 this task's number, 1 a task's state (4 executing), 2 its status bits (2: robot attached)";
+    Status => "STATUS", 1, Some(1), "`STATUS($program)`: -1 not executing, -2 not defined, -4 not executable, -5 executing; \"\" this task's number";
+    GetEvent => "GET.EVENT", 0, Some(1), "`GET.EVENT(task)`: 1 when the task's event is set";
+    Priority => "PRIORITY", 0, Some(0), "`PRIORITY()`: the program priority (LOCK)";
+    IoStat => "IOSTAT", 1, Some(2), "`IOSTAT(lun)`: the status of the last I/O on a logical unit (ATTACH: 1 attached, 0 pending, -602 robot held by another task)";
 }
 
 /// V+ functions a pasted program may use that RPL does not provide.
 pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
     "STATE",
     "SWITCH",
-    "TASK",
-    "IOSTAT",
     "PARAMETER",
-    "STATUS",
     "GETC",
     "$TRUNCATE",
     "ID",
-    "PRIORITY",
     "PENDANT",
-    "GET.EVENT",
 ];
 
 impl Builtin {

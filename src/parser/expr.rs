@@ -317,9 +317,9 @@ pub(crate) fn expr<'t, 'src: 't, I: TokenInput<'t, 'src>, E: Ext<'t, 'src, I>>()
                         span,
                     ),
                     Some(Suffix::Whole) => Expr::new(ExprKind::WholeArray(name), span),
-                    // Only RANDOM, HAND, HELD, FORCE, PROXIMITY and TRIGGERED may be written
-                    // bare; the length test spares the table lookup for most variables.
-                    None => match matches!(name.text.len(), 4 | 5 | 6 | 9)
+                    // Only RANDOM, HAND, HELD, FORCE, PRIORITY, PROXIMITY and TRIGGERED may be
+                    // written bare; the length test spares the table lookup for most variables.
+                    None => match matches!(name.text.len(), 4 | 5 | 6 | 8 | 9)
                         .then(|| Builtin::lookup(&name.text))
                         .flatten()
                     {

@@ -59,6 +59,7 @@ impl Engine {
         stmt: &Stmt,
         line: u32,
     ) -> Result<Flow, RuntimeError> {
+        self.require_robot(true, stmt.span)?;
         let here = self.controller.here();
         let mut speed = None;
         let (kind, blame) = match motion {
@@ -164,7 +165,39 @@ impl Engine {
         }
     }
 
+    /// V+: a motion, and OPENI, CLOSEI, RELAXI and GRASP, need the robot attached to the task
+    /// (`attached`); the settings only that no other task has it.
+    fn require_robot(&self, attached: bool, span: crate::ast::Span) -> Result<(), RuntimeError> {
+        let ok = if attached {
+            self.owns_robot()
+        } else {
+            self.robot_is_ours()
+        };
+        if ok {
+            return Ok(());
+        }
+        Err(RuntimeError::new(
+            RuntimeErrorKind::NotAttached {
+                task: self.current_task,
+                owner: match self.robot_owner {
+                    Some(owner) => format!(", it is attached to task {owner}"),
+                    None => ", nobody has it attached".into(),
+                },
+            },
+            span,
+        ))
+    }
+
     pub(crate) fn setting(&mut self, stmt: &Stmt, line: u32) -> Result<Flow, RuntimeError> {
+        let immediate = matches!(
+            &stmt.kind,
+            StmtKind::Grasp { .. }
+                | StmtKind::Gripper {
+                    op: GripperOp::OpenI | GripperOp::CloseI | GripperOp::RelaxI,
+                    ..
+                }
+        );
+        self.require_robot(immediate, stmt.span)?;
         match &stmt.kind {
             StmtKind::Speed {
                 speed,

@@ -131,9 +131,12 @@ impl Engine {
         &mut self,
         system: &SystemStmt,
         stmt: &Stmt,
-        _line: u32,
+        line: u32,
         _host: &mut dyn Host,
     ) -> Result<Flow, RuntimeError> {
+        if let Some(result) = self.task_statement(system, stmt.span, line) {
+            return result;
+        }
         match system {
             SystemStmt::Timer { timer, value } => {
                 let number = self.whole(timer, "TIMER")?;
@@ -144,12 +147,8 @@ impl Engine {
                     .map_err(|e| RuntimeError::new(e, timer.span))?;
                 Ok(Flow::Next)
             }
-            // Until the task scheduler and the controller's switches exist, as before: the one
-            // program owns the robot.
-            SystemStmt::Attach { .. }
-            | SystemStmt::Detach { .. }
-            | SystemStmt::Select { .. }
-            | SystemStmt::Enable { .. } => Ok(Flow::Next),
+            // Until the controller's switches exist, as before.
+            SystemStmt::Enable { .. } => Ok(Flow::Next),
             _ => Err(RuntimeError::new(
                 RuntimeErrorKind::Unsupported {
                     keyword: "this statement (not yet)".into(),
@@ -180,6 +179,9 @@ impl Engine {
     ) -> Result<Value, ValueError> {
         check_arity(function, args.len())?;
         let name = function.name;
+        if let Some(result) = self.task_function(name, args) {
+            return result;
+        }
         match name {
             "ACCEL" => {
                 let settings = self.controller.settings();

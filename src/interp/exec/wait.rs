@@ -10,11 +10,16 @@ use crate::interp::runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
 use crate::sim::EventKind;
 
 impl Engine {
+    /// One step of a statement that waits. As one task runs alone: the check before the
+    /// period, the period (a tick), and for some waits the check after it, as before. While
+    /// several tasks run the tick is the scheduler's: the task yields after the first check,
+    /// and its next step starts with the check after the tick (`after_tick`).
     pub(crate) fn continue_wait(
         &mut self,
         wait: Wait,
         instr: &Instr,
         program: &CompiledProgram,
+        after_tick: bool,
     ) -> Result<Flow, RuntimeError> {
         let line = instr.line;
         match wait {
@@ -26,24 +31,17 @@ impl Engine {
                 Ok(Flow::Wait(Wait::Motion))
             }
             Wait::Guard { condition } => {
+                if after_tick && let Some(flow) = self.guard_check(&condition, line)? {
+                    return Ok(flow);
+                }
                 if !self.controller.is_moving() {
                     return Ok(Flow::Next);
                 }
-                self.tick(line);
-                if self
-                    .eval(&condition)?
-                    .is_true("UNTIL", 0)
-                    .map_err(|e| RuntimeError::new(e, condition.span))?
-                {
-                    self.triggered = true;
-                    self.controller.stop_motion();
-                    self.controller.record(
-                        line,
-                        EventKind::Stop {
-                            reason: "until".into(),
-                        },
-                    );
-                    return Ok(Flow::Wait(Wait::Motion));
+                if !self.tick(line) {
+                    return Ok(Flow::Wait(Wait::Guard { condition }));
+                }
+                if let Some(flow) = self.guard_check(&condition, line)? {
+                    return Ok(flow);
                 }
                 Ok(Flow::Wait(Wait::Guard { condition }))
             }
@@ -91,7 +89,55 @@ impl Engine {
                     )),
                 }
             }
+            Wait::Event {
+                for_event,
+                until_tick,
+            } => {
+                if self.event_wait_over(for_event, until_tick) {
+                    return Ok(Flow::Next);
+                }
+                self.tick(line);
+                if self.event_wait_over(for_event, until_tick) {
+                    return Ok(Flow::Next);
+                }
+                Ok(Flow::Wait(Wait::Event {
+                    for_event,
+                    until_tick,
+                }))
+            }
+            Wait::Attach => {
+                if self.attach_wait_over() {
+                    return Ok(Flow::Next);
+                }
+                self.tick(line);
+                Ok(Flow::Wait(Wait::Attach))
+            }
         }
+    }
+
+    /// A guarded motion's test after a control period: when the condition holds, the arm
+    /// brakes on its path and the statement waits for the stop.
+    fn guard_check(
+        &mut self,
+        condition: &crate::ast::Expr,
+        line: u32,
+    ) -> Result<Option<Flow>, RuntimeError> {
+        if self
+            .eval(condition)?
+            .is_true("UNTIL", 0)
+            .map_err(|e| RuntimeError::new(e, condition.span))?
+        {
+            self.triggered = true;
+            self.controller.stop_motion();
+            self.controller.record(
+                line,
+                EventKind::Stop {
+                    reason: "until".into(),
+                },
+            );
+            return Ok(Some(Flow::Wait(Wait::Motion)));
+        }
+        Ok(None)
     }
 
     /// Fires the armed reaction of highest priority whose signal condition became true, if its
