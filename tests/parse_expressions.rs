@@ -115,7 +115,8 @@ fn unknown_functions_are_reported_and_kept() {
         diagnostics[0].code.as_str(),
         "rpl::syntax::unknown_function"
     );
-    assert_eq!(codes("STATE(1)"), ["rpl::syntax::unsupported_function"]);
+    assert_eq!(codes("PENDANT(1)"), ["rpl::syntax::unsupported_function"]);
+    assert!(codes("STATE(1)").is_empty());
 }
 
 #[test]

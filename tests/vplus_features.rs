@@ -5,6 +5,7 @@
 //!
 //! Comments a file may carry:
 //! - `; robot: NAME` — the robot (default `puma560`);
+//! - `; cell: FILE` — a cell file next to the program (default: no cell);
 //! - `; program: NAME` — the program started (default: the first);
 //! - `; input: text` — the answers PROMPT reads, in order;
 //! - `; expect: text` — the TYPE lines, in order;
@@ -22,6 +23,7 @@ use rpl::robot::load_robot;
 #[derive(Default)]
 struct Expectations {
     robot: Option<String>,
+    cell: Option<String>,
     program: Option<String>,
     lines: Vec<String>,
     error: Option<String>,
@@ -52,6 +54,8 @@ fn expectations(source: &str) -> Expectations {
             e.inputs.push(text.trim().to_string());
         } else if let Some(text) = comment.strip_prefix("robot:") {
             e.robot = Some(text.trim().to_string());
+        } else if let Some(text) = comment.strip_prefix("cell:") {
+            e.cell = Some(text.trim().to_string());
         } else if let Some(text) = comment.strip_prefix("program:") {
             e.program = Some(text.trim().to_string());
         }
@@ -82,6 +86,11 @@ fn run_file(path: &Path) -> Result<(), String> {
             "diagnostics differ\n  expected: {wanted:?}\n  actual:   {codes:?}\n  {:?}",
             parse.diagnostics
         ));
+    }
+    if let Some(cell) = &expected.cell {
+        let path = path.with_file_name(cell);
+        let cell = rpl::cell::load_cell(path.to_str().unwrap()).map_err(|e| e.to_string())?;
+        engine.controller_mut().set_cell(cell);
     }
     let mut host = BufferHost::with_inputs(expected.inputs.clone());
     engine

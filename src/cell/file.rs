@@ -63,7 +63,11 @@ const TOP_KEYS: &[&str] = &[
     "obstacles",
     "sensors",
     "events",
+    "controller",
+    "controller_events",
 ];
+const CONTROLLER_KEYS: &[&str] = &["power", "calibrated"];
+const CONTROLLER_EVENT_KEYS: &[&str] = &["t", "event"];
 const TABLE_KEYS: &[&str] = &["height", "centre", "size", "stiffness"];
 const BOX_KEYS: &[&str] = &["name", "size", "xyz", "rpy", "mass", "colour"];
 const OBSTACLE_KEYS: &[&str] = &["name", "size", "xyz", "rpy"];
@@ -103,6 +107,17 @@ fn meaning(key: &str) -> &'static str {
         }
         "sensors" => "`sensors` is one [[sensors]] table per sensor: name, kind, signal, ...",
         "events" => "`events` is one [[events]] table per scripted input: signal, t, on",
+        "controller" => {
+            "`controller` is the controller's state at the start: `power` and `calibrated` (booleans, default true)"
+        }
+        "controller_events" => {
+            "`controller_events` is one [[controller_events]] table per scripted change: t, event"
+        }
+        "power" => "`power` is whether robot power is on when the run starts (true or false)",
+        "calibrated" => {
+            "`calibrated` is whether the robot is calibrated when the run starts (true or false)"
+        }
+        "event" => "`event` is \"estop\", \"estop_release\", \"power_off\" or \"power_on\"",
         "height" => "`height` is the z of the table top in the world, mm",
         "centre" => "`centre` is the centre [x, y] of the table top, mm",
         "size" => "`size` is the extent: [x, y] of the table, [x, y, z] edges of a box, mm",
@@ -201,6 +216,18 @@ impl Ctx<'_> {
         for (number, (table, at)) in self.tables(root, "events")?.into_iter().enumerate() {
             events.push(self.event(number + 1, table, at, spans)?);
         }
+        let controller = match entry(root, "controller") {
+            Some((_, v)) => self.controller_start(v)?,
+            None => super::ControllerStart::default(),
+        };
+        let mut controller_events = Vec::new();
+        for (number, (table, at)) in self
+            .tables(root, "controller_events")?
+            .into_iter()
+            .enumerate()
+        {
+            controller_events.push(self.controller_event(number + 1, table, at)?);
+        }
         Ok(Cell {
             name,
             origin: file_name.to_owned(),
@@ -210,7 +237,60 @@ impl Ctx<'_> {
             obstacles,
             sensors,
             events,
+            controller,
+            controller_events,
         })
+    }
+
+    fn controller_start(
+        &self,
+        value: &super::walk::Value<'_>,
+    ) -> Result<super::ControllerStart, CellFileError> {
+        let Some(table) = value.get_ref().as_table() else {
+            return Err(self.wrong_type(
+                "controller",
+                "`controller`",
+                "a table ([controller])",
+                value,
+            ));
+        };
+        self.check_keys(table, CONTROLLER_KEYS, "[controller]", |_| None)?;
+        let mut start = super::ControllerStart::default();
+        if let Some((_, v)) = entry(table, "power") {
+            start.power = self.boolean("power", "`power` of [controller]", v)?;
+        }
+        if let Some((_, v)) = entry(table, "calibrated") {
+            start.calibrated = self.boolean("calibrated", "`calibrated` of [controller]", v)?;
+        }
+        Ok(start)
+    }
+
+    fn controller_event(
+        &self,
+        number: usize,
+        table: &DeTable<'_>,
+        at: Range<usize>,
+    ) -> Result<super::ControllerEvent, CellFileError> {
+        let where_ = format!("controller event {number}");
+        self.check_keys(table, CONTROLLER_EVENT_KEYS, &where_, |_| None)?;
+        let label = |key: &str| format!("`{key}` of {where_}");
+        let required = |key: &str| {
+            entry(table, key)
+                .map(|(_, v)| v)
+                .ok_or_else(|| self.missing(key, &where_, at.clone()))
+        };
+        let t = self.non_negative("t", &label("t"), required("t")?)?;
+        let word_value = required("event")?;
+        let word = self.string("event", &label("event"), word_value)?;
+        let Some(kind) = super::ControllerEventKind::from_word(word) else {
+            return Err(self.invalid(
+                "event",
+                &label("event"),
+                format!("`{word}` is not a controller event"),
+                word_value.span(),
+            ));
+        };
+        Ok(super::ControllerEvent { t, kind })
     }
 
     /// A non-empty name without surrounding blanks.

@@ -49,6 +49,76 @@ pub struct Cell {
     pub sensors: Vec<Sensor>,
     /// Input signals switched at given simulated times.
     pub events: Vec<ScriptedInput>,
+    /// The controller's state at the start of a run (`[controller]`).
+    pub controller: ControllerStart,
+    /// Scripted changes of the controller's state: emergency stop, power (`[[controller_events]]`).
+    pub controller_events: Vec<ControllerEvent>,
+}
+
+/// The controller's state when a run starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ControllerStart {
+    /// Robot power on (default true).
+    pub power: bool,
+    /// The robot calibrated (default true).
+    pub calibrated: bool,
+}
+
+impl Default for ControllerStart {
+    fn default() -> Self {
+        ControllerStart {
+            power: true,
+            calibrated: true,
+        }
+    }
+}
+
+/// A scripted change of the controller's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerEvent {
+    /// Simulated time, s.
+    pub t: f64,
+    /// What happens.
+    pub kind: ControllerEventKind,
+}
+
+/// The scripted changes of the controller's state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControllerEventKind {
+    /// The emergency stop is pressed: power goes off and cannot be enabled until it is
+    /// released.
+    EStop,
+    /// The emergency stop is released (power stays off).
+    EStopRelease,
+    /// Robot power goes off (the HIGH POWER button).
+    PowerOff,
+    /// Robot power comes on (unless the emergency stop is pressed).
+    PowerOn,
+}
+
+impl ControllerEventKind {
+    /// Every kind.
+    pub const ALL: [ControllerEventKind; 4] = [
+        ControllerEventKind::EStop,
+        ControllerEventKind::EStopRelease,
+        ControllerEventKind::PowerOff,
+        ControllerEventKind::PowerOn,
+    ];
+
+    /// The cell file's word for it.
+    pub const fn word(self) -> &'static str {
+        match self {
+            ControllerEventKind::EStop => "estop",
+            ControllerEventKind::EStopRelease => "estop_release",
+            ControllerEventKind::PowerOff => "power_off",
+            ControllerEventKind::PowerOn => "power_on",
+        }
+    }
+
+    /// The kind a cell file's word names.
+    pub fn from_word(word: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|kind| kind.word() == word)
+    }
 }
 
 impl Cell {
@@ -63,6 +133,8 @@ impl Cell {
             obstacles: Vec::new(),
             sensors: Vec::new(),
             events: Vec::new(),
+            controller: ControllerStart::default(),
+            controller_events: Vec::new(),
         }
     }
 }

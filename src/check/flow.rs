@@ -364,7 +364,7 @@ fn collect_reads<'a>(expr: &'a Expr, reads: &mut Vec<&'a Name>) {
             indices.iter().for_each(|index| collect_reads(index, reads));
         }
         ExprKind::Call {
-            builtin: Some(Builtin::Defined | Builtin::Last),
+            builtin: Some(Builtin::Defined | Builtin::Last | Builtin::Switch | Builtin::Parameter),
             args,
             ..
         } => {

@@ -190,7 +190,7 @@ fn argument_want(builtin: Builtin, index: usize) -> Option<Want> {
         Mid | IntB | LngB | FltB | DblB => Some(if index == 0 { Want::Str } else { Want::Real }),
         Decode => Some(if index < 2 { Want::Str } else { Want::Real }),
         Status => Some(Want::Str),
-        Defined | Encode | Last => None,
+        Defined | Encode | Last | Switch | Parameter => None,
         _ => Some(Want::Real),
     }
 }

@@ -28,7 +28,7 @@ use rustyline::{Context, Editor, ExternalPrinter, Helper};
 
 use super::Status;
 use crate::lexer::Kw;
-use crate::monitor::command::{COMMANDS, SWITCHES};
+use crate::monitor::command::{COMMANDS, switch_names};
 use crate::monitor::help::STATEMENTS;
 use crate::monitor::{Output, Session, TerminalPrompt};
 
@@ -386,7 +386,7 @@ impl Completer for MonitorHelper {
         if first {
             candidates.extend(first_words().iter().map(|w| w.to_string()));
         } else {
-            candidates.extend(SWITCHES.iter().map(|w| w.to_string()));
+            candidates.extend(switch_names().map(|w| w.to_string()));
             candidates.extend(
                 Kw::ALL
                     .iter()

@@ -121,8 +121,9 @@ pub(crate) enum Wait {
     /// DELAY: until the controller has run `until_tick` control periods. An end time rather
     /// than a count, so a DELAY a REACT handler interrupted ends when it would have.
     Delay { until_tick: u64 },
-    /// OPENI / CLOSEI / RELAXI: the jaws.
-    Gripper,
+    /// OPENI / CLOSEI / RELAXI: the jaws, and at least until the control period
+    /// `until_tick` (the HAND.TIME parameter after the command).
+    Gripper { until_tick: u64 },
     /// WAIT.EVENT: until the task's event is set (`for_event`) or the control period
     /// `until_tick` (a timeout) is reached.
     Event {
@@ -571,6 +572,10 @@ impl Engine {
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
                     self.tick(instr.line);
+                    // A power loss during the wait fails the task at its motion now.
+                    if let Some(err) = self.power_fault_error() {
+                        return self.handle_error(err, instr);
+                    }
                     return self.after_waiting_period(instr);
                 }
                 self.execute(instr, &program, host)
@@ -595,6 +600,12 @@ impl Engine {
             )),
             None => result,
         };
+        // Power lost while the arm moved (an emergency stop, DISABLE POWER) fails the
+        // robot's task at its motion, like a collision.
+        let result = match self.power_fault_error() {
+            Some(err) => Err(err),
+            None => result,
+        };
         // A servo that did not settle fails the program at its motion, like a collision.
         let result = match self.controller.take_servo_fault() {
             Some(fault) => Err(RuntimeError::new(
@@ -608,6 +619,18 @@ impl Engine {
             Err(err) => self.handle_error(err, instr),
         };
         self.flush_type_pending(outcome, host)
+    }
+
+    /// The error of a power loss while the arm moved, at the motion's statement.
+    fn power_fault_error(&mut self) -> Option<RuntimeError> {
+        let fault = self.controller.take_power_fault()?;
+        let kind = match fault {
+            crate::sim::system::PowerFault::EStop(time) => RuntimeErrorKind::EStop {
+                time: crate::interp::value::format_real(time),
+            },
+            crate::sim::system::PowerFault::PowerOff => RuntimeErrorKind::PowerOff,
+        };
+        Some(RuntimeError::new(kind, self.motion_span))
     }
 
     /// A run that stops shows the text a `TYPE /N` left on its line.

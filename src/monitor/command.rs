@@ -161,13 +161,13 @@ pub const COMMANDS: &[(Command, &str, &str, &str)] = &[
     (
         Command::Enable,
         "ENABLE",
-        "ENABLE POWER | DRY.RUN",
+        "ENABLE switch, ... (POWER, DRY.RUN, CP, MESSAGES, ...)",
         "turn a switch on",
     ),
     (
         Command::Disable,
         "DISABLE",
-        "DISABLE POWER | DRY.RUN",
+        "DISABLE switch, ... (POWER, DRY.RUN, CP, MESSAGES, ...)",
         "turn a switch off",
     ),
     (
@@ -185,8 +185,10 @@ pub const COMMANDS: &[(Command, &str, &str, &str)] = &[
     ),
 ];
 
-/// The switches of ENABLE and DISABLE.
-pub const SWITCHES: &[&str] = &["POWER", "DRY.RUN"];
+/// The switches of ENABLE and DISABLE: the V+ system switches (`sim::system::SWITCHES`).
+pub fn switch_names() -> impl Iterator<Item = &'static str> {
+    crate::sim::system::SWITCHES.iter().map(|info| info.name)
+}
 
 /// The word of a command.
 pub fn word(command: Command) -> &'static str {
@@ -241,16 +243,6 @@ pub fn resolve(first_word: &str) -> Result<Resolved, MonitorError> {
     }
 }
 
-/// Resolves a switch name or prefix (`PO` = POWER, `DRY` = DRY.RUN).
-pub fn resolve_switch(word: &str) -> Option<&'static str> {
-    let upper = word.to_ascii_uppercase();
-    let fits: Vec<&&str> = SWITCHES.iter().filter(|s| s.starts_with(&upper)).collect();
-    match fits.as_slice() {
-        [one] if !upper.is_empty() => Some(one),
-        _ => None,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -261,9 +253,6 @@ mod tests {
         assert_eq!(resolve("EN"), Ok(Resolved::Command(Command::Enable)));
         assert_eq!(resolve("xs"), Ok(Resolved::Command(Command::Xstep)));
         assert_eq!(resolve("LISTP"), Ok(Resolved::Command(Command::Listp)));
-        assert_eq!(resolve_switch("po"), Some("POWER"));
-        assert_eq!(resolve_switch("DRY"), Some("DRY.RUN"));
-        assert_eq!(resolve_switch("x"), None);
     }
 
     #[test]

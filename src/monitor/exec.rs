@@ -117,7 +117,7 @@ impl Session {
             return false;
         }
         self.dry_start = self
-            .dry_run
+            .dry_run()
             .then(|| self.engine.controller().joints().to_vec());
         self.started = Some((name, args));
         true
@@ -249,7 +249,7 @@ impl Session {
             for text in host.lines.drain(..) {
                 out.line(text);
             }
-            if !self.power && self.engine.controller().is_moving() {
+            if !self.power() && self.engine.controller().is_moving() {
                 let controller = self.engine.controller();
                 let line = controller
                     .motion_line()

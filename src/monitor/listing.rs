@@ -163,8 +163,8 @@ impl Session {
         out.line(format!(
             "Cycles left: {cycles}   Monitor speed: {}   Power: {}   Dry run: {}",
             format_real(controller.settings().monitor_speed),
-            if self.power { "on" } else { "off" },
-            if self.dry_run { "on" } else { "off" },
+            if self.power() { "on" } else { "off" },
+            if self.dry_run() { "on" } else { "off" },
         ));
         out.line(format!(
             "Time: {:.3} s   Motions: {}   Robot: {}",

@@ -121,8 +121,6 @@ pub struct Session {
     /// (negative: without end).
     pub(crate) started: Option<(String, Vec<crate::interp::Value>)>,
     pub(crate) cycles_left: i64,
-    pub(crate) power: bool,
-    pub(crate) dry_run: bool,
     /// The joints at the start of a run, restored at its end under DRY.RUN.
     pub(crate) dry_start: Option<Vec<f64>>,
     color: bool,
@@ -144,8 +142,6 @@ impl Session {
             run: RunState::Idle,
             started: None,
             cycles_left: 0,
-            power: true,
-            dry_run: false,
             dry_start: None,
             color: options.color,
             quit: false,
@@ -499,7 +495,7 @@ impl Session {
             );
             return;
         }
-        if !self.power && is_motion(&stmt) {
+        if !self.power() && is_motion(&stmt) {
             self.error(out, &MonitorError::PowerOff);
             return;
         }
@@ -564,28 +560,53 @@ impl Session {
             .filter(|s| !s.is_empty())
             .collect();
         if names.is_empty() {
-            self.error(out, &bad(command, "which switch? POWER or DRY.RUN"));
+            self.error(out, &bad(command, "which switch? POWER, DRY.RUN, ..."));
             return;
         }
         for name in names {
-            match command::resolve_switch(name) {
-                Some("POWER") => self.power = on,
-                Some(_) => {
-                    if self.run == RunState::Executing {
-                        self.error(out, &MonitorError::Busy { command: "DRY.RUN" });
-                        return;
+            use crate::sim::system::{Lookup, resolve_switch};
+            match resolve_switch(name) {
+                Lookup::Found(info) if info.name == "POWER" => {
+                    let line = self.engine.current_line().unwrap_or(0);
+                    if !self.engine.controller_mut().set_power(on, line) {
+                        let err = bad(command, "the emergency stop is pressed: power stays off");
+                        self.error(out, &err);
                     }
-                    self.dry_run = on;
                 }
-                None => {
+                Lookup::Found(info)
+                    if info.name == "DRY.RUN" && self.run == RunState::Executing =>
+                {
+                    self.error(out, &MonitorError::Busy { command: "DRY.RUN" });
+                    return;
+                }
+                Lookup::Found(info) => self
+                    .engine
+                    .controller_mut()
+                    .system_mut()
+                    .set_switch(info.name, None, on),
+                Lookup::Unknown => {
                     let err = bad(
                         command,
-                        format!("unknown switch `{name}` (POWER or DRY.RUN)"),
+                        format!("unknown switch `{name}` (POWER, DRY.RUN, CP, ...)"),
                     );
+                    self.error(out, &err);
+                }
+                Lookup::Ambiguous(names) => {
+                    let err = bad(command, format!("`{name}` could be {}", names.join(", ")));
                     self.error(out, &err);
                 }
             }
         }
+    }
+
+    /// Robot power (the POWER switch).
+    pub(crate) fn power(&self) -> bool {
+        self.engine.controller().system().power()
+    }
+
+    /// The DRY.RUN switch.
+    pub(crate) fn dry_run(&self) -> bool {
+        self.engine.controller().system().switch("DRY.RUN", None)
     }
 
     fn help(&mut self, args: &str, out: &mut Output) {

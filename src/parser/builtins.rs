@@ -98,19 +98,14 @@ builtins! {
     Status => "STATUS", 1, Some(1), "`STATUS($program)`: -1 not executing, -2 not defined, -4 not executable, -5 executing; \"\" this task's number";
     GetEvent => "GET.EVENT", 0, Some(1), "`GET.EVENT(task)`: 1 when the task's event is set";
     Priority => "PRIORITY", 0, Some(0), "`PRIORITY()`: the program priority (LOCK)";
+    State => "STATE", 1, Some(1), "`STATE(select)`: 1 the robot's state (7 under program control, 2 power off, 8 not calibrated), 2 the motion's, 9 its time left, 10 its percentage done";
+    Switch => "SWITCH", 1, Some(1), "`SWITCH(name)`: TRUE when the system switch is enabled";
+    Parameter => "PARAMETER", 1, Some(1), "`PARAMETER(name)`: the system parameter's value";
     IoStat => "IOSTAT", 1, Some(2), "`IOSTAT(lun)`: the status of the last I/O on a logical unit (ATTACH: 1 attached, 0 pending, -602 robot held by another task)";
 }
 
 /// V+ functions a pasted program may use that RPL does not provide.
-pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
-    "STATE",
-    "SWITCH",
-    "PARAMETER",
-    "GETC",
-    "$TRUNCATE",
-    "ID",
-    "PENDANT",
-];
+pub const UNSUPPORTED_FUNCTIONS: &[&str] = &["GETC", "$TRUNCATE", "ID", "PENDANT"];
 
 impl Builtin {
     /// The built-in spelled `name` (any case, prefix included).
@@ -132,6 +127,7 @@ mod tests {
         assert_eq!(Builtin::lookup("#ppoint"), Some(Builtin::PPoint));
         assert_eq!(Builtin::lookup("$Mid"), Some(Builtin::Mid));
         assert_eq!(Builtin::lookup("MID"), None);
-        assert_eq!(Builtin::lookup("STATE"), None);
+        assert_eq!(Builtin::lookup("STATE"), Some(Builtin::State));
+        assert_eq!(Builtin::lookup("PENDANT"), None);
     }
 }

@@ -47,8 +47,11 @@ use crate::trajectory::{
 };
 
 // The controller's side of the cell's world: accessors and the world's events.
+#[path = "controller_system.rs"]
+mod system_state;
 #[path = "controller_world.rs"]
 mod world;
+pub use system_state::MotionPhase;
 use world::geometry_of;
 
 /// Settings of a controller that do not change during a run.
@@ -241,6 +244,15 @@ pub struct Controller {
     settling: Option<Settling>,
     /// The first servo failure of the run.
     servo_fault: Option<ServoError>,
+    /// Power, calibration, the emergency stop, the system switches and parameters.
+    system: crate::sim::system::SystemState,
+    /// Scripted controller events, in time order, and how many have been applied.
+    controller_script: Vec<crate::cell::ControllerEvent>,
+    controller_applied: usize,
+    /// A power loss while the arm moved, not yet taken by the interpreter.
+    power_fault: Option<crate::sim::system::PowerFault>,
+    /// Where the last motion is (STATE(2)).
+    motion_phase: MotionPhase,
 }
 
 impl Controller {
@@ -275,6 +287,11 @@ impl Controller {
             servo: None,
             settling: None,
             servo_fault: None,
+            system: Default::default(),
+            controller_script: Vec::new(),
+            controller_applied: 0,
+            power_fault: None,
+            motion_phase: MotionPhase::None,
         }
     }
 
@@ -460,6 +477,7 @@ impl Controller {
     /// input script.
     pub fn set_cell(&mut self, cell: Cell) {
         self.set_input_script(cell.events.clone());
+        self.set_controller_start(cell.controller, cell.controller_events.clone());
         self.world = World::new(&cell, geometry_of(&self.options.gripper));
         self.collision = None;
         self.cell = cell;
@@ -601,6 +619,7 @@ impl Controller {
         let clock = TimeScale::new(self.settings.monitor_speed);
         self.servo_motion_start(&trajectory);
         self.active = ActiveMotion::new(trajectory, line, clock);
+        self.motion_phase = MotionPhase::Moving;
         Ok(())
     }
 
@@ -627,6 +646,11 @@ impl Controller {
     /// Brakes the motion in progress and records a `stop` event with `reason`.
     pub fn abort_motion(&mut self, reason: &str, line: u32) {
         if self.is_moving() {
+            self.motion_phase = if matches!(reason, "reacti" | "brake") {
+                MotionPhase::Braked
+            } else {
+                MotionPhase::Halted
+            };
             self.stop_motion();
             self.record(
                 line,
@@ -645,6 +669,10 @@ impl Controller {
         if self.inputs_applied < self.input_script.len() {
             let at = self.motion_line().unwrap_or(line);
             self.apply_scripted_inputs(at);
+        }
+        if self.controller_events_pending() {
+            let at = self.motion_line().unwrap_or(line);
+            self.apply_controller_events(at);
         }
         let mut finished = false;
         let monitor = self.settings.monitor_speed;

@@ -209,10 +209,11 @@ pub mod gripper;
 pub mod servo;
 pub mod signals;
 pub mod sink;
+pub mod system;
 mod timescale;
 mod trace_thread;
 
-pub use controller::{Controller, ControllerOptions, MotionError, MotionSettings};
+pub use controller::{Controller, ControllerOptions, MotionError, MotionPhase, MotionSettings};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};
 pub use signals::{SignalKind, Signals, signal_kind};

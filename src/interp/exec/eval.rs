@@ -223,6 +223,7 @@ impl Engine {
                 if info.kind == FunctionKind::Special {
                     return match info.name {
                         "LAST" => self.last_index(args),
+                        "SWITCH" | "PARAMETER" => self.system_name_function(info.name, args, expr),
                         "$DECODE" => self.decode(args, expr),
                         _ => self.defined(args, expr),
                     };

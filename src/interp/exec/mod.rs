@@ -1,6 +1,7 @@
 //! Execution of instructions: assignment, declarations, control flow, calls, I/O. Motion and
 //! gripper statements are in [`motion`].
 
+mod controller_state;
 mod eval;
 mod motion;
 mod special;
@@ -471,8 +472,11 @@ impl Engine {
                         }
                     }
                 };
-                for piece in complete.split('\n') {
-                    host.type_line(piece);
+                // DISABLE MESSAGES: TYPE output is not shown (the events keep it).
+                if self.controller.system().switch("MESSAGES", None) {
+                    for piece in complete.split('\n') {
+                        host.type_line(piece);
+                    }
                 }
                 Ok(Flow::Next)
             }

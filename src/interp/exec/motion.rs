@@ -60,6 +60,7 @@ impl Engine {
         line: u32,
     ) -> Result<Flow, RuntimeError> {
         self.require_robot(true, stmt.span)?;
+        self.check_robot_ready(stmt.span)?;
         let here = self.controller.here();
         let mut speed = None;
         let (kind, blame) = match motion {
@@ -333,7 +334,12 @@ impl Engine {
                     }
                     _ => {
                         self.controller.grip_now(command, line);
-                        return Ok(Flow::Wait(Wait::Gripper));
+                        // V+: the motions wait HAND.TIME for the hand to act; RPL's jaws take
+                        // their own time too, and the longer of the two counts.
+                        let hand_time = self.controller.system().parameter("HAND.TIME");
+                        let periods = (hand_time / self.controller.dt() - 1e-9).ceil().max(0.0);
+                        let until_tick = self.controller.ticks() + periods as u64;
+                        return Ok(Flow::Wait(Wait::Gripper { until_tick }));
                     }
                 }
             }

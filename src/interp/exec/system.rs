@@ -137,6 +137,9 @@ impl Engine {
         if let Some(result) = self.task_statement(system, stmt.span, line) {
             return result;
         }
+        if let Some(result) = self.controller_statement(system, stmt.span, line) {
+            return result;
+        }
         match system {
             SystemStmt::Timer { timer, value } => {
                 let number = self.whole(timer, "TIMER")?;
@@ -147,8 +150,6 @@ impl Engine {
                     .map_err(|e| RuntimeError::new(e, timer.span))?;
                 Ok(Flow::Next)
             }
-            // Until the controller's switches exist, as before.
-            SystemStmt::Enable { .. } => Ok(Flow::Next),
             _ => Err(RuntimeError::new(
                 RuntimeErrorKind::Unsupported {
                     keyword: "this statement (not yet)".into(),
@@ -183,6 +184,9 @@ impl Engine {
             return result;
         }
         match name {
+            "STATE" => Ok(Value::Real(
+                self.state_function(whole_argument(name, args, 0)?)?,
+            )),
             "ACCEL" => {
                 let settings = self.controller.settings();
                 let value = match whole_argument(name, args, 0)? {

@@ -57,12 +57,12 @@ impl Engine {
                     Ok(Flow::Wait(Wait::Delay { until_tick }))
                 }
             }
-            Wait::Gripper => {
-                if !self.controller.gripper().is_moving() {
+            Wait::Gripper { until_tick } => {
+                if !self.controller.gripper().is_moving() && self.controller.ticks() >= until_tick {
                     return Ok(Flow::Next);
                 }
                 self.tick(line);
-                Ok(Flow::Wait(Wait::Gripper))
+                Ok(Flow::Wait(Wait::Gripper { until_tick }))
             }
             Wait::Grasp {
                 minimum,

@@ -137,6 +137,9 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("GET.EVENT", System, 0, Some(1), Real),
     info("PRIORITY", System, 0, Some(0), Real),
     info("IOSTAT", System, 1, Some(2), Real),
+    info("STATE", System, 1, Some(1), Real),
+    info("SWITCH", Special, 1, Some(1), Real),
+    info("PARAMETER", Special, 1, Some(1), Real),
 ];
 
 /// The description of the built-in function `name` (any case), if there is one.
