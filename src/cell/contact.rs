@@ -65,6 +65,11 @@ impl Solid {
         self.aabb_max = c + extent;
     }
 
+    /// The world axis-aligned bounding box: (min, max) corners.
+    pub fn aabb(&self) -> (Vector3<f64>, Vector3<f64>) {
+        (self.aabb_min, self.aabb_max)
+    }
+
     /// z of the highest point of the solid.
     pub fn top(&self) -> f64 {
         self.aabb_max.z

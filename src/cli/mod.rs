@@ -8,12 +8,17 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod check_formats;
+mod check_output;
 mod check_static;
 mod eval;
 mod fk;
 mod fmt;
 mod ik;
+mod lsp;
 pub mod output;
+mod pendant;
+mod pendant_terminal;
 mod plot;
 mod repl;
 mod repl_terminal;
@@ -57,7 +62,7 @@ enum Command {
     Fk(fk::Args),
     /// Inverse kinematics: joint solutions for a tool pose
     Ik(ik::Args),
-    /// Offline program test: syntax checks (then static checks and a dry run)
+    /// Offline program test: syntax and static checks, then a dry run in the cell
     Check(check::Args),
     /// Rewrite a module in canonical layout (`--check`: only report whether it is)
     Fmt(fmt::Args),
@@ -67,10 +72,14 @@ enum Command {
     Eval(eval::Args),
     /// The V+-style monitor; reads commands from stdin when it is not a terminal
     Repl(repl::Args),
+    /// The teach pendant: jog, teach and run on the simulated arm (headless with --script)
+    Pendant(pendant::Args),
     /// Golden-file regression tests of programs' traces
     Test(test::Args),
     /// Joint and tool-path plots of a trace (SVG or PNG)
     Plot(plot::Args),
+    /// The language server for editors (Language Server Protocol on stdin/stdout)
+    Lsp(lsp::Args),
 }
 
 /// Entry point of the binary.
@@ -98,8 +107,10 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Repl(args) => repl::run(args),
+        Command::Pendant(args) => pendant::run(args),
         Command::Test(args) => test::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Lsp(args) => lsp::run(args),
     };
     status.into()
 }

@@ -209,6 +209,8 @@ pub struct Engine {
     pub(crate) immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
+    /// Dry-run mode (`interp::dry_run`): `None` in a normal run.
+    pub(crate) dry_run: Option<Box<crate::interp::dry_run::DryRunState>>,
     /// The system timers (TIMER), shared by every task.
     pub(crate) timers: crate::interp::exec::system::Timers,
     /// The latest error of each task (`ERROR(task)`), by task number.
@@ -270,6 +272,7 @@ impl Engine {
             failed_frames: Vec::new(),
             immediate_base: None,
             type_pending: String::new(),
+            dry_run: None,
             timers: Default::default(),
             task_errors: [TaskError::default(); TASK_COUNT],
             current_task: 0,
@@ -571,14 +574,13 @@ impl Engine {
             Some(wait) => self.continue_wait(wait, instr, &program, self.scheduler.after_tick),
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
+                    // One period of the motion the statement waits for; a collision in it is
+                    // taken below, at once, not when the motion has ended.
                     self.tick(instr.line);
-                    // A power loss during the wait fails the task at its motion now.
-                    if let Some(err) = self.power_fault_error() {
-                        return self.handle_error(err, instr);
-                    }
-                    return self.after_waiting_period(instr);
+                    Ok(Flow::Stay)
+                } else {
+                    self.execute(instr, &program, host)
                 }
-                self.execute(instr, &program, host)
             }
         };
         if !self.robot_is_ours() {
@@ -590,14 +592,7 @@ impl Engine {
             return self.flush_type_pending(outcome, host);
         }
         let result = match self.controller.take_collision() {
-            Some(hit) => Err(RuntimeError::new(
-                RuntimeErrorKind::Collision {
-                    object: hit.object,
-                    cell: self.controller.cell().origin.clone(),
-                    depth: hit.depth,
-                },
-                self.motion_span,
-            )),
+            Some(hit) => self.collision_found(hit, result),
             None => result,
         };
         // Power lost while the arm moved (an emergency stop, DISABLE POWER) fails the
