@@ -69,13 +69,66 @@ fn two_modules_share_one_memory_of_programs_and_globals() {
     // Without --program the first program of the first file runs.
     let out = rpl(&["run", &setup, &main, "--cell", "empty"]);
     assert_eq!(stdout(&out).lines().next(), Some("setup: 50 mm approach"));
-    // Checked together, the main module's calls resolve in the setup module.
+    // Checked together, the main module's calls resolve in the setup module, statically and
+    // in the dry run (one program memory): the parts are moved in the sibling cell, clean.
     let out = rpl(&["check", &setup, &main, "--no-run"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let out = rpl(&["check", &setup, &main]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let summary = stdout(&out);
+    assert!(
+        summary.contains("cell.main: cycle time 7.332 s, 12 motions"),
+        "{summary}"
+    );
     // Alone, they do not.
     let out = rpl(&["check", &main, "--no-run"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("rpl::check::undefined_program"));
+}
+
+#[test]
+fn a_dry_run_reports_another_modules_error_at_the_call_that_led_there() {
+    let lib = scratch("lib.v2");
+    std::fs::write(
+        &lib,
+        ".PROGRAM lib.first()\n    TYPE \"lib\"\n.END\n.PROGRAM lib.broken()\n    x = 1\n    TYPE missing.value\n.END\n",
+    )
+    .unwrap();
+    let app = scratch("app.v2");
+    std::fs::write(
+        &app,
+        ".PROGRAM app()\n    TYPE \"start\"\n    CALL lib.broken()\n    TYPE \"after\"\n.END\n",
+    )
+    .unwrap();
+    let (lib, app) = (lib.display().to_string(), app.display().to_string());
+    let out = rpl(&["check", &lib, &app, "--cell", "empty", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let problems: Vec<&serde_json::Value> = json["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["file"].as_str().unwrap().ends_with("app.v2"))
+        .collect();
+    let undefined = problems
+        .iter()
+        .find(|p| p["code"] == "rpl::runtime::undefined_value")
+        .unwrap_or_else(|| panic!("{problems:#?}"));
+    // At the CALL (app.v2 line 3), saying where in lib.v2 it happened (line 6).
+    assert_eq!(undefined["line"], 3, "{undefined:#}");
+    assert_eq!(undefined["program"], "app", "{undefined:#}");
+    let message = undefined["message"].as_str().unwrap();
+    assert!(
+        message.contains("in lib.broken at") && message.ends_with("lib.v2:6)"),
+        "{message}"
+    );
+    // Nothing of lib.v2's lines is counted in app.v2's coverage: app.v2 ran every line.
+    assert!(
+        !problems
+            .iter()
+            .any(|p| p["code"] == "rpl::dryrun::never_executed"),
+        "{problems:#?}"
+    );
 }
 
 #[test]

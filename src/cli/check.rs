@@ -13,6 +13,7 @@
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
@@ -22,7 +23,7 @@ use crate::cell::{Cell, CellChoice, resolve_program_cell};
 use crate::check::External;
 use crate::dryrun::configs::try_all;
 use crate::dryrun::perturb::{Perturbation, parse_spec, run_perturbed};
-use crate::dryrun::{DEFAULT_STEP_BUDGET, Options, Severity};
+use crate::dryrun::{DEFAULT_STEP_BUDGET, Options, OtherModule, Severity};
 use crate::parser;
 use crate::robot::{DEFAULT_ROBOT, Robot, load_robot};
 
@@ -93,6 +94,9 @@ struct Setup {
     robot: Robot,
     perturbation: Option<Perturbation>,
     external: External,
+    /// Every file's module (`None`: unreadable), loaded beside each file's own in its dry run
+    /// as one program memory; empty for a single file.
+    modules: Vec<Option<Arc<OtherModule>>>,
     /// `Some(colour)` in human format (findings are rendered), `None` otherwise.
     color: Option<bool>,
 }
@@ -123,10 +127,10 @@ pub fn run(args: Args) -> Status {
             }
         }
     };
-    let external = if args.syntax_only {
-        External::default()
+    let (external, modules) = if args.syntax_only {
+        (External::default(), Vec::new())
     } else {
-        super::check_static::external(&args.files)
+        memory_modules(&args.files)
     };
     let setup = Setup {
         color: (args.format == Format::Human).then(|| std::io::stderr().is_terminal()),
@@ -134,12 +138,14 @@ pub fn run(args: Args) -> Status {
         robot,
         perturbation,
         external,
+        modules,
     };
     let results: Vec<FileResult> = setup
         .args
         .files
         .par_iter()
-        .map(|path| check_file(&setup, path))
+        .enumerate()
+        .map(|(i, path)| check_file(&setup, i, path))
         .collect();
     let mut status = Status::Success;
     for result in &results {
@@ -173,7 +179,34 @@ fn cell_for(setup: &Setup, file: &Path) -> Result<(Cell, CellChoice), String> {
         .map_err(|err| crate::diagnostic::render_plain(&err))
 }
 
-fn check_file(setup: &Setup, path: &Path) -> FileResult {
+/// The programs every file defines (for the static checks) and, for several files, every
+/// file's module (for the dry runs), each file read and parsed once.
+fn memory_modules(files: &[PathBuf]) -> (External, Vec<Option<Arc<OtherModule>>>) {
+    let mut external = External::default();
+    let mut modules = Vec::new();
+    for path in files {
+        let module = std::fs::read(path).ok().map(|bytes| {
+            let source = String::from_utf8_lossy(&bytes).into_owned();
+            let parse = parser::parse(&source);
+            Arc::new(OtherModule {
+                module: parse.module,
+                source,
+                name: path.display().to_string(),
+                diagnostics: parse.diagnostics,
+            })
+        });
+        if let Some(module) = &module {
+            external.add_module(&module.module);
+        }
+        modules.push(module);
+    }
+    if files.len() < 2 {
+        modules.clear();
+    }
+    (external, modules)
+}
+
+fn check_file(setup: &Setup, file_index: usize, path: &Path) -> FileResult {
     let name = path.display().to_string();
     let mut result = FileResult::new(&name);
     let source = match std::fs::read(path) {
@@ -261,9 +294,18 @@ fn check_file(setup: &Setup, path: &Path) -> FileResult {
     result.notes.extend(choice.ignored_flag_note());
     result.cell = choice.to_string();
     result.stage = "dry run";
+    // The other files' modules share the program memory, as `rpl run a.v2 b.v2` loads them.
+    let other_modules = setup
+        .modules
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != file_index)
+        .filter_map(|(_, m)| m.clone())
+        .collect();
     let options = Options {
         program: Some(program),
         step_budget: setup.args.steps,
+        other_modules,
         ..Options::default()
     };
     let report = crate::dryrun::run(module, &source, &name, &setup.robot, &cell, &options);

@@ -45,6 +45,27 @@ pub fn run(
     let mut engine_options = EngineOptions::default();
     engine_options.controller.plan.dt = options.dt;
     let mut engine = Engine::new(module, source, file_name, robot.clone(), engine_options);
+    for other in &options.other_modules {
+        engine.add_module(
+            &other.module,
+            &other.source,
+            &other.name,
+            &other.diagnostics,
+        );
+    }
+    // The programs of the module dry-run (lower case), when other modules share the memory.
+    let primary: BTreeSet<String> = if options.other_modules.is_empty() {
+        BTreeSet::new()
+    } else {
+        module
+            .items
+            .iter()
+            .filter_map(|item| match item {
+                crate::ast::Item::Program(p) => Some(p.name.key.clone()),
+                _ => None,
+            })
+            .collect()
+    };
     engine.controller_mut().set_cell(cell.clone());
     engine.set_dry_run(DryRunSettings {
         config: options.config,
@@ -80,6 +101,7 @@ pub fn run(
         motion_min_manipulability: Vec::new(),
         options: options.clone(),
         statements,
+        primary,
     };
     if let Err(err) = engine.start(options.program.as_deref(), Vec::new()) {
         let problem = driver.runtime_problem(&err, 0.0);
@@ -105,6 +127,9 @@ struct Driver {
     motion_min_manipulability: Vec<Option<(f64, f64)>>,
     options: Options,
     statements: Statements,
+    /// The dry-run module's programs (lower case) when other modules are loaded beside it;
+    /// empty when it is alone.
+    primary: BTreeSet<String>,
 }
 
 impl Driver {
@@ -123,6 +148,9 @@ impl Driver {
                 self.watch.before(c.world(), c.gripper());
             }
             let ticks = engine.controller().ticks();
+            // Whether the statement about to run is another module's (then the CALL in this
+            // module that led there).
+            let foreign_before = self.foreign_call_line(engine);
             let outcome = engine.step(&mut host);
             let line = match &outcome {
                 StepOutcome::Ran { line } | StepOutcome::Waiting { line } => Some(*line),
@@ -130,8 +158,16 @@ impl Driver {
                 StepOutcome::Error(err) => Some(err.line),
                 StepOutcome::Finished(_) => None,
             };
+            // Inside another module's program, the line in this module is the CALL that led
+            // there (and the other module's lines are not this module's coverage).
+            let (line, foreign) = match (line, foreign_before) {
+                (Some(_), Some(call)) => (Some(call), true),
+                (line, _) => (line, false),
+            };
             if let Some(line) = line {
-                self.executed.insert(line);
+                if !foreign {
+                    self.executed.insert(line);
+                }
                 if self.recent.len() == RECENT_LINES {
                     self.recent.pop_front();
                 }
@@ -139,14 +175,18 @@ impl Driver {
             }
             let ticked = engine.controller().ticks() != ticks;
             if ticked {
-                self.period(engine, line.unwrap_or(0));
+                self.period(engine, line.unwrap_or(0), foreign);
             }
             for record in engine.take_dry_run_records() {
                 self.record(engine, record);
             }
             {
                 let c = engine.controller();
-                let at = c.motion_line().or(line).unwrap_or(0);
+                let at = if foreign {
+                    line.unwrap_or(0)
+                } else {
+                    c.motion_line().or(line).unwrap_or(0)
+                };
                 self.watch.after(
                     c.world(),
                     c.gripper(),
@@ -200,7 +240,7 @@ impl Driver {
     }
 
     /// One control period has passed (the arm is where the controller put it).
-    fn period(&mut self, engine: &Engine, line: u32) {
+    fn period(&mut self, engine: &Engine, line: u32, foreign: bool) {
         let c = engine.controller();
         let robot = c.effective_robot();
         let q = c.joints();
@@ -209,7 +249,7 @@ impl Driver {
         let at = self
             .current_motion
             .map(|index| self.report.motions[index].line)
-            .or_else(|| c.motion_line())
+            .or_else(|| c.motion_line().filter(|_| !foreign))
             .unwrap_or(line);
         if let Some((joint, margin)) = smallest_margin(robot, q)
             && self.report.joint_margin.is_none_or(|m| margin < m.margin)
@@ -276,6 +316,10 @@ impl Driver {
                 program,
                 calls,
             } => {
+                let (line, span, program, calls) = match self.relocate(&program, &calls) {
+                    Some(place) => place,
+                    None => (line, span, program, calls),
+                };
                 let index = self.report.motions.len();
                 self.report.motions.push(MotionRecord {
                     line,
@@ -380,7 +424,10 @@ impl Driver {
     fn no_end(&mut self, engine: &Engine) {
         let lines: BTreeSet<u32> = self.recent.iter().copied().collect();
         let c = engine.controller();
-        let line = engine.current_line().unwrap_or(0);
+        let line = self
+            .foreign_call_line(engine)
+            .or_else(|| engine.current_line())
+            .unwrap_or(0);
         let list: Vec<String> = lines.iter().map(u32::to_string).collect();
         let message = if lines.len() <= 1 {
             format!(
@@ -546,7 +593,7 @@ impl Driver {
             RuntimeErrorKind::NoInput => Severity::Warning,
             _ => Severity::Error,
         };
-        Problem {
+        let mut problem = Problem {
             code: err.code_str(),
             severity,
             message: err.message(),
@@ -556,7 +603,74 @@ impl Driver {
             program: err.program.clone(),
             calls: err.calls.clone(),
             t: Some(t),
+        };
+        if let Some((line, span, program, calls)) = self.relocate(&err.program, &err.calls) {
+            problem.message = format!(
+                "{} (in {} at {}:{})",
+                problem.message,
+                err.program,
+                err.file_name().unwrap_or_default(),
+                err.line
+            );
+            problem.line = line;
+            problem.span = span;
+            problem.program = program;
+            problem.calls = calls;
         }
+        problem
+    }
+
+    /// Whether `program` is one of the dry-run module's (always, when it is alone).
+    fn is_primary(&self, program: &str) -> bool {
+        self.primary.is_empty()
+            || program.is_empty()
+            || self.primary.contains(&program.to_ascii_lowercase())
+    }
+
+    /// While a program of another module runs: the line of the CALL in this module that led
+    /// there (0 if none did, as for a task started on another module's program).
+    fn foreign_call_line(&self, engine: &Engine) -> Option<u32> {
+        if self.primary.is_empty() {
+            return None;
+        }
+        let program = engine.current_program()?;
+        if self.is_primary(&program) {
+            return None;
+        }
+        let calls = engine.call_sites();
+        Some(
+            calls
+                .iter()
+                .rposition(|site| self.is_primary(&site.program))
+                .map_or(0, |i| calls[i].line),
+        )
+    }
+
+    /// The place in this module of something that happened in `program` of another module
+    /// (reached through `calls`, outermost first): the CALL that led there, its span, its
+    /// program and the calls before it. `None` for a program of this module.
+    fn relocate(
+        &self,
+        program: &str,
+        calls: &[crate::interp::CallSite],
+    ) -> Option<(u32, Span, String, Vec<crate::interp::CallSite>)> {
+        if self.is_primary(program) {
+            return None;
+        }
+        Some(
+            match calls
+                .iter()
+                .rposition(|site| self.is_primary(&site.program))
+            {
+                Some(i) => (
+                    calls[i].line,
+                    self.statements.span_of(calls[i].line),
+                    calls[i].program.clone(),
+                    calls[..i].to_vec(),
+                ),
+                None => (0, Span::at(0), program.to_string(), Vec::new()),
+            },
+        )
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -571,6 +685,12 @@ impl Driver {
         line: u32,
     ) -> Problem {
         let stack = engine.call_stack();
+        let program = stack.last().map(|(p, _)| p.clone()).unwrap_or_default();
+        let calls = engine.call_sites();
+        let (program, calls) = match self.relocate(&program, &calls) {
+            Some((_, _, program, calls)) => (program, calls),
+            None => (program, calls),
+        };
         Problem {
             code: code.into(),
             severity,
@@ -578,8 +698,8 @@ impl Driver {
             help: Some(help.into()),
             span,
             line,
-            program: stack.last().map(|(p, _)| p.clone()).unwrap_or_default(),
-            calls: engine.call_sites(),
+            program,
+            calls,
             t: Some(engine.controller().time()),
         }
     }

@@ -212,6 +212,24 @@ pub struct Options {
     pub config: Option<ConfigRequest>,
     /// Answers for PROMPT, in order (then PROMPT finds no input: a warning).
     pub prompt_answers: Vec<String>,
+    /// The other modules of the program memory (`rpl check a.v2 b.v2`), loaded after the one
+    /// dry-run, as the monitor's LOAD loads them: their programs and data are shared. What
+    /// happens inside their programs is reported at the CALL in the dry-run module that led
+    /// there.
+    pub other_modules: Vec<std::sync::Arc<OtherModule>>,
+}
+
+/// A module loaded beside the one dry-run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OtherModule {
+    /// Its tree.
+    pub module: crate::ast::Module,
+    /// Its text.
+    pub source: String,
+    /// The name diagnostics use (its file).
+    pub name: String,
+    /// Its syntax diagnostics (a program with an error in it is loaded as not executable).
+    pub diagnostics: Vec<crate::parser::SyntaxError>,
 }
 
 /// Default step budget: 5 million steps (about 5 hours of simulated waiting at 4 ms).
@@ -229,6 +247,7 @@ impl Default for Options {
             dt: 0.004,
             config: None,
             prompt_answers: Vec::new(),
+            other_modules: Vec::new(),
         }
     }
 }

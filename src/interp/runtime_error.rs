@@ -331,6 +331,11 @@ impl RuntimeError {
         }
     }
 
+    /// The file of the module the error happened in, once located.
+    pub fn file_name(&self) -> Option<String> {
+        self.source.as_ref().map(|s| s.name().to_string())
+    }
+
     /// Attaches the source text (for rendering) and the place.
     pub fn located(
         mut self,

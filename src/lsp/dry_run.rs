@@ -70,8 +70,9 @@ pub trait DryRun: Send {
 
 /// `rpl check`'s dry run behind the server's boundary: the first module of the request is
 /// parsed, the robot and cell loaded as the command line loads them, and the program run in
-/// dry-run mode. Each file is dry-run alone, as `rpl check` does, so every problem points into
-/// module 0.
+/// dry-run mode with the request's other modules loaded beside it in one program memory, as
+/// `rpl check a.v2 b.v2` does. What happens inside another module's program is reported at
+/// the CALL that led there, so every problem points into module 0.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct CheckDryRun;
 
@@ -97,9 +98,22 @@ impl DryRun for CheckDryRun {
             .map_err(|err| format!("robot `{}`: {err}", request.robot))?;
         let cell = crate::cell::load_cell(&request.cell)
             .map_err(|err| format!("cell `{}`: {err}", request.cell))?;
+        let other_modules = request.modules[1..]
+            .iter()
+            .map(|other| {
+                let parse = crate::parser::parse(&other.source);
+                std::sync::Arc::new(crate::dryrun::OtherModule {
+                    module: parse.module,
+                    source: other.source.clone(),
+                    name: other.name.clone(),
+                    diagnostics: parse.diagnostics,
+                })
+            })
+            .collect();
         let options = crate::dryrun::Options {
             program: Some(request.program.clone()),
             step_budget: EDITOR_STEP_BUDGET,
+            other_modules,
             ..crate::dryrun::Options::default()
         };
         let report =
