@@ -164,12 +164,12 @@ fn fk_bad_robot_file_exits_2_with_its_diagnostic() {
 }
 
 #[test]
-fn robots_lists_all_seven() {
+fn robots_lists_every_builtin() {
     let output = rpl(&["robots"]);
     assert_eq!(output.status.code(), Some(0));
     let text = stdout(&output);
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines.len(), 7, "{text}");
+    assert_eq!(lines.len(), 9, "{text}");
     for (line, name) in lines.iter().zip(builtin_names()) {
         assert!(line.starts_with(name), "{line}");
         let dof = builtin_robot(name).unwrap().dof();

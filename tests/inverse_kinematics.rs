@@ -406,6 +406,8 @@ fn every_builtin_robot_gets_its_solver_and_round_trips() {
         ("cylindrical", Solver::Numeric),
         ("anthro5", Solver::Anthro5),
         ("ur5", Solver::Numeric),
+        ("viper_s850", Solver::Puma),
+        ("cobra_s600", Solver::Parallel),
     ];
     for name in rpl::robot::builtin_names() {
         assert!(

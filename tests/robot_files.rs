@@ -247,6 +247,8 @@ fn every_builtin_loads() {
         ("cylindrical", DhConvention::Modified, "RPPR"),
         ("anthro5", DhConvention::Standard, "RRRRR"),
         ("ur5", DhConvention::Standard, "RRRRRR"),
+        ("viper_s850", DhConvention::Standard, "RRRRRR"),
+        ("cobra_s600", DhConvention::Standard, "RRPR"),
     ];
     let names: Vec<&str> = expected.iter().map(|(n, _, _)| *n).collect();
     assert_eq!(builtin_names(), names.as_slice());

@@ -19,6 +19,8 @@ const BUILTINS: &[(&str, &str)] = &[
     ("cylindrical", include_str!("../../robots/cylindrical.toml")),
     ("anthro5", include_str!("../../robots/anthro5.toml")),
     ("ur5", include_str!("../../robots/ur5.toml")),
+    ("viper_s850", include_str!("../../robots/viper_s850.toml")),
+    ("cobra_s600", include_str!("../../robots/cobra_s600.toml")),
 ];
 
 const NAMES: &[&str] = &[
@@ -29,6 +31,8 @@ const NAMES: &[&str] = &[
     "cylindrical",
     "anthro5",
     "ur5",
+    "viper_s850",
+    "cobra_s600",
 ];
 
 /// Names of the built-in robots, in listing order.
