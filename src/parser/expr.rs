@@ -107,10 +107,13 @@ pub(crate) fn name<'t, 'src: 't, I: TokenInput<'t, 'src>, E: Ext<'t, 'src, I>>()
     )
 }
 
-/// The modifier words `ALWAYS`, `MMPS`, `IPS`, `MONITOR`: reserved as in V+, so that
+/// The modifier words of SPEED, FINE, COARSE and friends: reserved as in V+, so that
 /// `FINE ALWAYS` is not read as an operand.
+pub const MODIFIER_WORDS: &[&str] = &["ALWAYS", "MMPS", "IPS", "MONITOR"];
+
+/// Whether `text` is one of [`MODIFIER_WORDS`] (any case).
 pub(crate) fn is_modifier_word(text: &str) -> bool {
-    ["ALWAYS", "MMPS", "IPS", "MONITOR"]
+    MODIFIER_WORDS
         .iter()
         .any(|word| word.eq_ignore_ascii_case(text))
 }

@@ -38,6 +38,7 @@ mod vplus;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
+pub use expr::MODIFIER_WORDS;
 pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
 pub use stmt::{IGNORED_STATEMENTS, UNSUPPORTED_STATEMENTS};
