@@ -17,7 +17,7 @@ use rpl::lexer::Kw;
 use rpl::parser::{
     Code, IGNORED_STATEMENTS, MODIFIER_WORDS, UNSUPPORTED_FUNCTIONS, UNSUPPORTED_STATEMENTS,
 };
-use rpl::sim::system::{Lookup, PARAMETERS, SWITCHES, SwitchUse};
+use rpl::sim::system::{PARAMETERS, SWITCHES, SwitchUse};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Support {
@@ -131,12 +131,12 @@ fn switch(keyword: &str) -> Support {
 }
 
 fn parameter(keyword: &str) -> Support {
-    match rpl::sim::system::resolve_parameter(keyword) {
-        Lookup::Found(info) if info.name == keyword => match info.effect {
+    match PARAMETERS.iter().find(|p| p.name == keyword) {
+        Some(info) => match info.effect {
             SwitchUse::Modelled(_) => Support::Runs,
             SwitchUse::Flag(_) => Support::Kept,
         },
-        _ => Support::Unknown,
+        None => Support::Unknown,
     }
 }
 
