@@ -131,6 +131,27 @@ fn tower(c: &mut Criterion) {
     c.bench_function("check/tower", |b| {
         b.iter(|| check_source(&source, "tower.rpl", &robot, &cell))
     });
+    // The CPU time of this thread per check, which a loaded machine does not inflate as it
+    // does the wall time (Linux only).
+    if let Some(before) = thread_cpu_s() {
+        const CHECKS: usize = 30;
+        for _ in 0..CHECKS {
+            std::hint::black_box(check_source(&source, "tower.rpl", &robot, &cell));
+        }
+        if let Some(after) = thread_cpu_s() {
+            println!(
+                "check/tower: {:.2} ms CPU per check (mean of {CHECKS})",
+                (after - before) / CHECKS as f64 * 1e3
+            );
+        }
+    }
+}
+
+/// CPU time of the calling thread so far, s (its schedstat, ns). Linux only; `None` elsewhere.
+fn thread_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 / 1e9)
 }
 
 /// One period of the dry run's own link and held-part test (`dryrun::collide::Collider::step`),
