@@ -185,6 +185,10 @@ fn endless_and_huge_inputs_are_refused_at_the_cap() {
         vec!["check", s(&huge)],
         vec!["fmt", s(&huge)],
         vec!["run", "/dev/zero"],
+        // Several modules: each read through the cap.
+        vec!["run", s(&program), "/dev/zero"],
+        vec!["check", "/dev/zero"],
+        vec!["check", s(&program), "/dev/zero"],
         vec!["run", s(&program), "--robot", "/dev/zero"],
         vec!["run", s(&program), "--cell", "/dev/zero"],
     ] {

@@ -79,8 +79,14 @@ fn load_renders_the_first_hundred_and_counts_every_error() {
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
     let report = text(&out);
     assert_capped(&report);
+    // The summary may be wrapped: read it with its line breaks and gutters taken out.
+    let flat = report
+        .replace('│', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
     assert!(
-        report.contains(&format!("{ERRORS} syntax errors")),
+        flat.contains(&format!("{ERRORS} syntax errors")),
         "{report}"
     );
 }

@@ -68,6 +68,25 @@ fn a_trace_onto_the_program_is_refused_before_the_run() {
     assert_eq!(fs::read_to_string(&program).unwrap(), PROGRAM);
 }
 
+/// With several modules every one of them is an input: a trace onto the second is refused.
+#[test]
+fn a_trace_onto_any_loaded_module_is_refused() {
+    let dir = scratch("trace-onto-module");
+    let program = program_in(&dir);
+    let library = dir.join("lib.rpl");
+    let text = ".PROGRAM helper()\n    TYPE \"helped\"\n.END\n";
+    fs::write(&library, text).unwrap();
+    let out = rpl(&["run", s(&program), s(&library), "--trace", s(&library)]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("rpl::file::same_file"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!stdout(&out).contains("ran"), "{}", stdout(&out));
+    assert_eq!(fs::read_to_string(&library).unwrap(), text);
+}
+
 #[test]
 fn the_same_file_for_trace_and_events_is_refused() {
     let dir = scratch("trace-and-events");

@@ -1,8 +1,11 @@
-//! `rpl run FILE [PROGRAM] [--robot R] [--cell C] [--trace T.csv] [--events E.jsonl] [--dt S]
-//! [--servo ideal|pid]`: runs a program on the simulated arm in its cell (`crate::cell::
-//! resolve_program_cell`: FILE's sibling NAME.cell.toml, else `--cell`, else `empty`), prints its
-//! TYPE output and a one-line summary that names the cell. Exit status 0 when it ends normally, 1
-//! on a runtime error, 2 for bad usage, a file (program, robot, cell) that does not load, or a
+//! `rpl run FILE... [--program P] [--robot R] [--cell C] [--trace T.csv] [--events E.jsonl]
+//! [--dt S] [--servo ideal|pid] [--max-steps N]`: loads every module into one program memory (as the V+
+//! monitor's LOAD does), runs a program on the simulated arm in its cell
+//! (`crate::cell::resolve_program_cell`: the first FILE's sibling NAME.cell.toml, else
+//! `--cell`, else `empty`), prints its TYPE output and a one-line summary that names the cell.
+//! A program with a syntax error is reported and kept as not executable; the others run. Exit
+//! status 0 when the run ends normally, 1 on a runtime error, 2 for bad usage or a file
+//! (module, robot, cell) that does not load, a program to run that is not executable, or a
 //! trace or events file that cannot be written (refused before the run: an input, the other
 //! output, read-only, no such directory; or failed after it).
 
@@ -12,7 +15,7 @@ use std::path::PathBuf;
 use super::{Status, eprint_diagnostic, files};
 use crate::cell::{program_cell_choice, resolve_program_cell};
 use crate::fsutil::{InputFile, OutputFile};
-use crate::interp::{EngineOptions, Finish, Host, RunOutcome, load};
+use crate::interp::{EngineOptions, Finish, Host, ModuleText, RunOutcome, load_modules};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 use crate::sim::{
     EventFile, ServoMode, SharedBuffer, SyncBuffer, TraceFile, TraceSink, TraceThread,
@@ -33,9 +36,12 @@ pub const STEP_BUDGET: u64 = 50_000_000;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The module file (`.rpl`, or `.v2` in V+ module format)
-    pub file: PathBuf,
-    /// The program to run (default: the first in the file)
+    /// The module files (`.rpl`, or `.v2` in V+ module format), loaded in order into one
+    /// memory; a last word that is not a file names the program to run (as `--program`)
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    /// The program to run (default: the first program of the first file)
+    #[arg(long)]
     pub program: Option<String>,
     /// A built-in robot's name (see `rpl robots`) or a robot file
     #[arg(long, default_value = DEFAULT_ROBOT)]
@@ -120,25 +126,28 @@ pub fn run(args: Args) -> Status {
         );
         return Status::BadInput;
     }
+    let (files, program) = files_and_program(&args.files, args.program.clone());
     // The cell file the run will read (checked against the outputs like the other inputs).
-    let cell_spec = program_cell_choice(Some(&args.file), args.cell.as_deref()).spec();
+    let cell_spec = program_cell_choice(Some(&files[0]), args.cell.as_deref()).spec();
     // Every output is checked against the inputs and each other before anything runs.
     let outputs: Vec<OutputFile> = [("trace", &args.trace), ("events", &args.events)]
         .into_iter()
         .filter_map(|(role, path)| path.as_ref().map(|path| OutputFile::or_stdout(role, path)))
         .collect();
-    let mut inputs = vec![InputFile::new("program", &args.file)];
+    let mut inputs: Vec<InputFile> = files.iter().map(|f| InputFile::new("program", f)).collect();
     inputs.extend(files::robot_input(&args.robot));
     inputs.extend(files::cell_input(&cell_spec));
     if let Err(status) = files::check(&inputs, &outputs) {
         return status;
     }
     let to_stderr = outputs.iter().any(OutputFile::is_stdout);
-    let name = args.file.display().to_string();
-    let source = match files::read_module(&args.file) {
-        Ok(source) => source,
-        Err(status) => return status,
-    };
+    let mut sources = Vec::new();
+    for path in &files {
+        match files::read_module(path) {
+            Ok(source) => sources.push((path.display().to_string(), source)),
+            Err(status) => return status,
+        }
+    }
     let robot = match load_robot(&args.robot) {
         Ok(robot) => robot,
         Err(err) => {
@@ -146,7 +155,7 @@ pub fn run(args: Args) -> Status {
             return Status::BadInput;
         }
     };
-    let (cell, cell_choice) = match resolve_program_cell(Some(&args.file), args.cell.as_deref()) {
+    let (cell, cell_choice) = match resolve_program_cell(Some(&files[0]), args.cell.as_deref()) {
         Ok(resolved) => resolved,
         Err(err) => {
             eprint_diagnostic(&err);
@@ -159,14 +168,21 @@ pub fn run(args: Args) -> Status {
     let joints = robot.dof();
     let mut options = EngineOptions::default();
     options.controller.plan.dt = args.dt;
-    let (mut engine, parse) = match load(&source, &name, robot, options) {
-        Ok(loaded) => loaded,
-        Err(parse) => {
-            eprint_file_diagnostics(&name, &source, &parse.diagnostics);
-            return Status::BadInput;
+    let texts: Vec<ModuleText<'_>> = sources
+        .iter()
+        .map(|(name, source)| ModuleText { source, name })
+        .collect();
+    let (mut engine, loaded) = load_modules(&texts, robot, options);
+    let mut not_executable = Vec::new();
+    for ((name, source), module) in sources.iter().zip(&loaded) {
+        eprint_file_diagnostics(name, source, &module.parse.diagnostics);
+        for duplicate in &module.duplicates {
+            eprintln!(
+                "rpl run: {name}: program {duplicate} is already loaded from an earlier definition; this one is not loaded"
+            );
         }
-    };
-    eprint_file_diagnostics(&name, &source, &parse.diagnostics);
+        not_executable.extend(module.not_executable.iter().cloned());
+    }
     engine.controller_mut().set_cell(cell);
     let servo = match args.servo {
         ServoArg::Ideal => ServoMode::Ideal,
@@ -206,9 +222,15 @@ pub fn run(args: Args) -> Status {
             .controller_mut()
             .set_event_sink(Box::new(EventFile::new(events_buffer.clone())));
     }
-    if let Err(err) = engine.start(args.program.as_deref(), Vec::new()) {
+    if let Err(err) = engine.start(program.as_deref(), Vec::new()) {
         eprint_diagnostic(&err);
         return Status::BadInput;
+    }
+    if !not_executable.is_empty() {
+        eprintln!(
+            "rpl run: not executable (syntax errors above): {}; the other programs run",
+            not_executable.join(", ")
+        );
     }
     let mut host = Terminal {
         to_stderr,
@@ -285,6 +307,24 @@ fn eprint_file_diagnostics(name: &str, source: &str, diagnostics: &[crate::parse
         "{}",
         crate::diagnostic::render_file_diagnostics(name, &source, diagnostics, color)
     );
+}
+
+/// The module files and the program to run: `--program`, else a last word that is not a file
+/// (the form `rpl run FILE PROGRAM`).
+fn files_and_program(words: &[String], program: Option<String>) -> (Vec<PathBuf>, Option<String>) {
+    let mut files: Vec<PathBuf> = words.iter().map(PathBuf::from).collect();
+    if program.is_none()
+        && files.len() >= 2
+        && let Some(last) = files.last()
+        && !last.exists()
+        && last.extension().is_none()
+        && last.components().count() == 1
+    {
+        let name = words[words.len() - 1].clone();
+        files.pop();
+        return (files, Some(name));
+    }
+    (files, program)
 }
 
 /// Writes to stdout (stderr when an output goes to stdout), ignoring a closed stdout

@@ -5,6 +5,10 @@
 //! a frame with an index. Simple statements are kept as they are; blocks become tests and jumps.
 
 use std::collections::HashMap;
+use std::rc::Rc;
+use std::sync::Arc;
+
+use miette::NamedSource;
 
 use crate::ast::{ClauseLine, Expr, LabelRef, Param, Program, Span, Stmt, StmtKind, Target};
 
@@ -96,15 +100,58 @@ pub struct CompiledProgram {
     pub labels: HashMap<u32, usize>,
     /// Number of FOR loops (each has a slot for its bounds).
     pub for_slots: usize,
+    /// The module text the program's spans point into, named by its file, for diagnostics.
+    pub source: Arc<NamedSource<String>>,
+    /// Line starts of `source`.
+    pub lines: Rc<LineIndex>,
+    /// How many syntax errors the program has: a program with any is not executable (V+
+    /// marks it so on LOAD); calling or starting it is `rpl::runtime::not_executable`.
+    pub syntax_errors: usize,
+    /// The 1-based line of its `.PROGRAM` (V+ numbers the steps from it).
+    pub first_line: u32,
 }
 
-/// Compiles one program.
+/// Where a module's programs come from: its text and name, shared by all its programs.
+#[derive(Debug, Clone)]
+pub struct ModuleSource {
+    /// The text, named by its file.
+    pub source: Arc<NamedSource<String>>,
+    /// Its line starts.
+    pub lines: Rc<LineIndex>,
+}
+
+impl ModuleSource {
+    /// The source of `text`, shown as `file_name` in diagnostics.
+    pub fn new(text: &str, file_name: &str) -> Self {
+        ModuleSource {
+            // A CR alone shown as a line break in excerpts (`ast::excerpt_text`).
+            source: Arc::new(NamedSource::new(file_name, crate::ast::excerpt_text(text))),
+            lines: Rc::new(LineIndex::new(text)),
+        }
+    }
+}
+
+/// Compiles one program of `module`, which has `syntax_errors` syntax errors inside it.
+pub fn compile_in(
+    program: &Program,
+    module: &ModuleSource,
+    syntax_errors: usize,
+) -> CompiledProgram {
+    let mut compiled = compile(program, &module.lines);
+    compiled.source = module.source.clone();
+    compiled.lines = module.lines.clone();
+    compiled.syntax_errors = syntax_errors;
+    compiled
+}
+
+/// Compiles one program (no source attached: diagnostics show no text).
 pub fn compile(program: &Program, lines: &LineIndex) -> CompiledProgram {
     let mut c = Compiler {
         lines,
         code: Vec::new(),
         labels: HashMap::new(),
         for_slots: 0,
+        loops: Vec::new(),
     };
     c.block(&program.body);
     let end_span = program.end.unwrap_or(Span::at(program.span.end));
@@ -115,6 +162,10 @@ pub fn compile(program: &Program, lines: &LineIndex) -> CompiledProgram {
         code: c.code,
         labels: c.labels,
         for_slots: c.for_slots,
+        source: Arc::new(NamedSource::new("", String::new())),
+        lines: Rc::new(LineIndex::default()),
+        syntax_errors: 0,
+        first_line: lines.line(program.span.start),
     }
 }
 
@@ -123,6 +174,17 @@ struct Compiler<'a> {
     code: Vec<Instr>,
     labels: HashMap<u32, usize>,
     for_slots: usize,
+    /// The enclosing FOR, WHILE and DO loops, innermost last: the jumps of their NEXT and
+    /// EXIT statements, patched when the loop's end is known.
+    loops: Vec<LoopJumps>,
+}
+
+#[derive(Default)]
+struct LoopJumps {
+    /// Jumps to the loop's END (its test).
+    next: Vec<usize>,
+    /// Jumps past the loop.
+    exit: Vec<usize>,
 }
 
 impl Compiler<'_> {
@@ -148,6 +210,17 @@ impl Compiler<'_> {
                 *target = to
             }
             _ => {}
+        }
+    }
+
+    /// Closes the innermost loop: its NEXT jumps go to `test`, its EXIT jumps to `after`.
+    fn close_loop(&mut self, test: usize, after: usize) {
+        let jumps = self.loops.pop().unwrap_or_default();
+        for at in jumps.next {
+            self.patch(at, test);
+        }
+        for at in jumps.exit {
+            self.patch(at, after);
         }
     }
 
@@ -197,7 +270,9 @@ impl Compiler<'_> {
                     }
                 }
             }
-            StmtKind::IfGoto { condition, target } => {
+            StmtKind::IfGoto {
+                condition, target, ..
+            } => {
                 self.emit(
                     Op::JumpIfLabel {
                         condition: condition.clone(),
@@ -218,11 +293,13 @@ impl Compiler<'_> {
                     },
                     head.to(condition.span),
                 );
+                self.loops.push(LoopJumps::default());
                 self.block(body);
                 self.clause(end);
                 self.emit(Op::Jump(test), end.span);
                 let after = self.here();
                 self.patch(test, after);
+                self.close_loop(test, after);
             }
             StmtKind::DoUntil {
                 body,
@@ -230,15 +307,18 @@ impl Compiler<'_> {
                 until,
             } => {
                 let start = self.here();
+                self.loops.push(LoopJumps::default());
                 self.block(body);
                 self.clause(until);
-                self.emit(
+                let test = self.emit(
                     Op::JumpUnless {
                         condition: condition.clone(),
                         target: start,
                     },
                     until.span,
                 );
+                let after = self.here();
+                self.close_loop(test, after);
             }
             StmtKind::For {
                 variable,
@@ -269,9 +349,10 @@ impl Compiler<'_> {
                     },
                     head_span,
                 );
+                self.loops.push(LoopJumps::default());
                 self.block(body);
                 self.clause(end);
-                self.emit(
+                let next = self.emit(
                     Op::ForNext {
                         slot,
                         variable: variable.clone(),
@@ -281,6 +362,7 @@ impl Compiler<'_> {
                 );
                 let after = self.here();
                 self.patch(test, after);
+                self.close_loop(next, after);
             }
             StmtKind::Case {
                 selector,
@@ -319,6 +401,20 @@ impl Compiler<'_> {
                 if let Op::Case { arms, any, .. } = &mut self.code[case].op {
                     *arms = targets;
                     *any = any_target.unwrap_or(after);
+                }
+            }
+            // The parser has checked that the count does not exceed the enclosing loops; a
+            // statement that would is kept, and fails when it runs.
+            StmtKind::LoopJump { exit, count }
+                if (*count as usize) <= self.loops.len() && *count >= 1 =>
+            {
+                let jump = self.emit(Op::Jump(0), stmt.span);
+                let depth = self.loops.len() - *count as usize;
+                let jumps = &mut self.loops[depth];
+                if *exit {
+                    jumps.exit.push(jump);
+                } else {
+                    jumps.next.push(jump);
                 }
             }
             _ => {

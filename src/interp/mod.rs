@@ -24,14 +24,18 @@ pub mod dry_run;
 pub mod engine;
 mod exec;
 pub mod host;
+mod immediate;
 pub mod load;
+pub mod memory;
 pub mod runtime_error;
 pub mod scope;
+pub mod tasks;
 
 pub use dry_run::{DryRunRecord, DryRunSettings, Placement};
 pub use engine::{Engine, EngineOptions, Finish, RunOutcome, StepOutcome};
 pub use host::{BufferHost, Host};
 pub use load::load;
+pub use memory::{LoadedModule, ModuleText, load_modules};
 pub use runtime_error::{
     CallSite, IMMEDIATE_BUDGET_HELP, RuntimeError, RuntimeErrorKind, STEP_BUDGET_HELP,
 };

@@ -121,8 +121,6 @@ pub struct Session {
     /// (negative: without end).
     pub(crate) started: Option<(String, Vec<crate::interp::Value>)>,
     pub(crate) cycles_left: i64,
-    pub(crate) power: bool,
-    pub(crate) dry_run: bool,
     /// The joints at the start of a run, restored at its end under DRY.RUN.
     pub(crate) dry_start: Option<Vec<f64>>,
     color: bool,
@@ -146,8 +144,6 @@ impl Session {
             run: RunState::Idle,
             started: None,
             cycles_left: 0,
-            power: true,
-            dry_run: false,
             dry_start: None,
             color: options.color,
             quit: false,
@@ -385,19 +381,19 @@ impl Session {
                 self.color,
             ));
         out.errors += errors;
-        if errors > 0 {
-            // The syntax errors were counted above; this summary is not another error.
-            out.errors -= 1;
-            self.error(
-                out,
-                &MonitorError::NotLoaded {
-                    what: what.to_string(),
-                    count: errors,
-                    plural: if errors == 1 { "" } else { "s" },
-                },
-            );
-            return false;
-        }
+        let error_spans: Vec<crate::ast::Span> = parse
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.span)
+            .collect();
+        let has_error = |program: &crate::ast::Program| {
+            error_spans.iter().any(|span| {
+                span.start >= program.span.start
+                    && span.start < program.span.end.max(program.span.start + 1)
+            })
+        };
+        let mut broken = Vec::new();
         // A new program definition drops a stopped run of the old one.
         let defines_programs = parse
             .module
@@ -415,7 +411,21 @@ impl Session {
                         items: vec![Item::Program(program.clone())],
                         span: program.span,
                     };
-                    let text = crate::format::print_module(&single, source);
+                    // A program with syntax errors is kept as written (the formatter refuses
+                    // it), closed with `.END` if it had none, and is not executable.
+                    let text = if has_error(program) {
+                        // A CR alone becomes LF: the memory counts lines by LF.
+                        let mut text =
+                            crate::ast::excerpt_text(program.span.text(source).trim_end());
+                        if program.end.is_none() {
+                            text.push_str("\n.END");
+                        }
+                        text.push('\n');
+                        broken.push(program.name.text.to_ascii_lowercase());
+                        text
+                    } else {
+                        crate::format::print_module(&single, source)
+                    };
                     let stored = StoredProgram {
                         name: program.name.text.to_ascii_lowercase(),
                         key: program.name.key.clone(),
@@ -435,6 +445,24 @@ impl Session {
             }
         }
         self.rebuild_memory();
+        if errors > 0 {
+            // The syntax errors were counted above; this summary is not another error.
+            out.errors -= 1;
+            self.error(
+                out,
+                &MonitorError::NotExecutable {
+                    what: what.to_string(),
+                    count: errors,
+                    plural: if errors == 1 { "" } else { "s" },
+                    programs: if broken.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; not executable: {}", broken.join(", "))
+                    },
+                },
+            );
+            return false;
+        }
         true
     }
 
@@ -450,7 +478,7 @@ impl Session {
         }
         let parse = crate::parser::parse(&self.memory);
         self.engine
-            .replace_programs(&parse.module, &self.memory, MEMORY_NAME);
+            .replace_programs(&parse.module, &self.memory, MEMORY_NAME, &parse.diagnostics);
     }
 
     /// The program and step number (0 = the `.PROGRAM` line) of a line of the memory, and
@@ -504,7 +532,7 @@ impl Session {
             );
             return;
         }
-        if !self.power && is_motion(&stmt) {
+        if !self.power() && is_motion(&stmt) {
             self.error(out, &MonitorError::PowerOff);
             return;
         }
@@ -569,28 +597,53 @@ impl Session {
             .filter(|s| !s.is_empty())
             .collect();
         if names.is_empty() {
-            self.error(out, &bad(command, "which switch? POWER or DRY.RUN"));
+            self.error(out, &bad(command, "which switch? POWER, DRY.RUN, ..."));
             return;
         }
         for name in names {
-            match command::resolve_switch(name) {
-                Some("POWER") => self.power = on,
-                Some(_) => {
-                    if self.run == RunState::Executing {
-                        self.error(out, &MonitorError::Busy { command: "DRY.RUN" });
-                        return;
+            use crate::sim::system::{Lookup, resolve_switch};
+            match resolve_switch(name) {
+                Lookup::Found(info) if info.name == "POWER" => {
+                    let line = self.engine.current_line().unwrap_or(0);
+                    if !self.engine.controller_mut().set_power(on, line) {
+                        let err = bad(command, "the emergency stop is pressed: power stays off");
+                        self.error(out, &err);
                     }
-                    self.dry_run = on;
                 }
-                None => {
+                Lookup::Found(info)
+                    if info.name == "DRY.RUN" && self.run == RunState::Executing =>
+                {
+                    self.error(out, &MonitorError::Busy { command: "DRY.RUN" });
+                    return;
+                }
+                Lookup::Found(info) => self
+                    .engine
+                    .controller_mut()
+                    .system_mut()
+                    .set_switch(info.name, None, on),
+                Lookup::Unknown => {
                     let err = bad(
                         command,
-                        format!("unknown switch `{name}` (POWER or DRY.RUN)"),
+                        format!("unknown switch `{name}` (POWER, DRY.RUN, CP, ...)"),
                     );
+                    self.error(out, &err);
+                }
+                Lookup::Ambiguous(names) => {
+                    let err = bad(command, format!("`{name}` could be {}", names.join(", ")));
                     self.error(out, &err);
                 }
             }
         }
+    }
+
+    /// Robot power (the POWER switch).
+    pub(crate) fn power(&self) -> bool {
+        self.engine.controller().system().power()
+    }
+
+    /// The DRY.RUN switch.
+    pub(crate) fn dry_run(&self) -> bool {
+        self.engine.controller().system().switch("DRY.RUN", None)
     }
 
     fn help(&mut self, args: &str, out: &mut Output) {

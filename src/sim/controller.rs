@@ -47,8 +47,11 @@ use crate::trajectory::{
 };
 
 // The controller's side of the cell's world: accessors and the world's events.
+#[path = "controller_system.rs"]
+mod system_state;
 #[path = "controller_world.rs"]
 mod world;
+pub use system_state::MotionPhase;
 use world::geometry_of;
 
 /// Settings of a controller that do not change during a run.
@@ -101,6 +104,10 @@ pub struct MotionSettings {
     pub accel: f64,
     /// Deceleration, percent.
     pub decel: f64,
+    /// `ACCEL (profile)`: 0 is V+'s square-wave acceleration (the planner's trapezoidal
+    /// velocity); 1..8 are V+'s defined jerk-limited profiles, all planned with the smooth
+    /// quintic law (continuous acceleration). RPL starts at 0.
+    pub profile: i64,
     /// LEFTY, RIGHTY, ... for the next joint motion to a pose.
     pub config: ConfigRequest,
     /// FINE (true, the default) or COARSE, kept for the checker and the REPL; every motion
@@ -116,6 +123,7 @@ impl Default for MotionSettings {
             monitor_speed: 100.0,
             accel: 100.0,
             decel: 100.0,
+            profile: 0,
             config: ConfigRequest::default(),
             fine: true,
         }
@@ -236,6 +244,15 @@ pub struct Controller {
     settling: Option<Settling>,
     /// The first servo failure of the run.
     servo_fault: Option<ServoError>,
+    /// Power, calibration, the emergency stop, the system switches and parameters.
+    system: crate::sim::system::SystemState,
+    /// Scripted controller events, in time order, and how many have been applied.
+    controller_script: Vec<crate::cell::ControllerEvent>,
+    controller_applied: usize,
+    /// A power loss while the arm moved, not yet taken by the interpreter.
+    power_fault: Option<crate::sim::system::PowerFault>,
+    /// Where the last motion is (STATE(2)).
+    motion_phase: MotionPhase,
 }
 
 impl Controller {
@@ -270,6 +287,11 @@ impl Controller {
             servo: None,
             settling: None,
             servo_fault: None,
+            system: Default::default(),
+            controller_script: Vec::new(),
+            controller_applied: 0,
+            power_fault: None,
+            motion_phase: MotionPhase::None,
         }
     }
 
@@ -455,6 +477,7 @@ impl Controller {
     /// input script.
     pub fn set_cell(&mut self, cell: Cell) {
         self.set_input_script(cell.events.clone());
+        self.set_controller_start(cell.controller, cell.controller_events.clone());
         self.world = World::new(&cell, geometry_of(&self.options.gripper));
         self.collision = None;
         self.cell = cell;
@@ -574,6 +597,11 @@ impl Controller {
         };
         request.accel_percent = self.settings.accel;
         request.decel_percent = self.settings.decel;
+        request.profile = if self.settings.profile == 0 {
+            crate::trajectory::Profile::Trapezoid
+        } else {
+            crate::trajectory::Profile::Quintic
+        };
         request.config = self.settings.config;
         self.start_request(&request, line)?;
         self.settings.speed_once = None;
@@ -591,6 +619,7 @@ impl Controller {
         let clock = TimeScale::new(self.settings.monitor_speed);
         self.servo_motion_start(&trajectory);
         self.active = ActiveMotion::new(trajectory, line, clock);
+        self.motion_phase = MotionPhase::Moving;
         Ok(())
     }
 
@@ -617,6 +646,11 @@ impl Controller {
     /// Brakes the motion in progress and records a `stop` event with `reason`.
     pub fn abort_motion(&mut self, reason: &str, line: u32) {
         if self.is_moving() {
+            self.motion_phase = if matches!(reason, "reacti" | "brake") {
+                MotionPhase::Braked
+            } else {
+                MotionPhase::Halted
+            };
             self.stop_motion();
             self.record(
                 line,
@@ -635,6 +669,10 @@ impl Controller {
         if self.inputs_applied < self.input_script.len() {
             let at = self.motion_line().unwrap_or(line);
             self.apply_scripted_inputs(at);
+        }
+        if self.controller_events_pending() {
+            let at = self.motion_line().unwrap_or(line);
+            self.apply_controller_events(at);
         }
         let mut finished = false;
         let monitor = self.settings.monitor_speed;
