@@ -206,10 +206,18 @@ fn ready_wrong_count() {
     insta::assert_snapshot!(diagnostic(&text, "rpl::robot::wrong_length"));
 }
 
+/// Without `ready`, a joint whose range excludes zero waits at the end of its range nearest
+/// zero; the others stay at zero.
 #[test]
-fn default_ready_outside_limits_needs_ready() {
+fn default_ready_clamps_each_zero_into_its_limits() {
     let text = GOOD.replace("[-150, 150]", "[10, 150]");
-    insta::assert_snapshot!(diagnostic(&text, "rpl::robot::missing_field"));
+    let robot = parse_robot(&text, "bad.toml").unwrap();
+    assert_eq!(robot.ready, vec![0.0, 10.0]);
+    let text = GOOD.replace("[-150, 150]", "[-150, -20]");
+    assert_eq!(
+        parse_robot(&text, "r.toml").unwrap().ready,
+        vec![0.0, -20.0]
+    );
 }
 
 #[test]

@@ -126,7 +126,13 @@ fn robot_text(robot: &Robot) -> String {
     out.push_str(&frame_text("base ", &robot.base));
     out.push_str(&frame_text("tool ", &robot.tool));
     let ready: Vec<String> = robot.ready.iter().map(|q| q.to_string()).collect();
-    out.push_str(&format!("ready  [{}]\n", ready.join(", ")));
+    // A file without `ready` gets the default; one that gives the same pose reads the same.
+    let default = if robot.ready == crate::robot::default_ready(&robot.joints) {
+        " (the default: each joint's zero clamped into its limits)"
+    } else {
+        ""
+    };
+    out.push_str(&format!("ready  [{}]{default}\n", ready.join(", ")));
     out.push_str(&format!(
         "max tool speed  {} mm/s (SPEED 100 for straight-line motions)\n",
         robot.max_tool_speed

@@ -354,24 +354,7 @@ impl Ctx<'_> {
                 }
                 values
             }
-            None => {
-                // The default READY pose is all zeros, which must then be a legal pose.
-                for (i, joint) in joints.iter().enumerate() {
-                    if !joint.within_limits(0.0) {
-                        return Err(self.missing(
-                            "ready",
-                            &format!(
-                                "the top level (the default, all zeros, puts joint {} outside [{}, {}])",
-                                i + 1,
-                                joint.limits[0],
-                                joint.limits[1]
-                            ),
-                            top,
-                        ));
-                    }
-                }
-                vec![0.0; joints.len()]
-            }
+            None => default_ready(&joints),
         };
         let max_tool_speed = match entry(root, "max_tool_speed") {
             Some((_, v)) => self.positive("max_tool_speed", "`max_tool_speed`", v)?,
@@ -654,6 +637,17 @@ fn a_type(value: &DeValue<'_>) -> &'static str {
         DeValue::Array(_) => "an array",
         DeValue::Table(_) => "a table",
     }
+}
+
+/// The READY pose of a robot file without `ready`: each joint's zero clamped into its limits,
+/// so a joint whose zero is legal stays at the zero of its DH row (the pose the table is drawn
+/// in) and one whose range excludes zero (a prismatic boom in [304.8, 1270] mm, a Panda's
+/// elbow in [-176, -4] deg) waits at the end of its range nearest zero.
+pub fn default_ready(joints: &[Joint]) -> Vec<f64> {
+    joints
+        .iter()
+        .map(|joint| 0.0_f64.clamp(joint.limits[0], joint.limits[1]))
+        .collect()
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 //! Loading: [`parse_robot`] (text → robot, errors located in the TOML), [`load_robot`] (a
 //! built-in name or a file path), [`builtin_robot`] / [`builtin_names`] (the files under
 //! `robots/`, embedded). Beyond spec section 5 a robot file may give `description`, `ready`
-//! (the READY pose, default all zeros, which must then lie within the limits) and
+//! (the READY pose; default [`default_ready`], each joint's zero clamped into its limits) and
 //! `max_tool_speed` (mm/s meant by `SPEED 100` on straight lines, default 500); a joint without
 //! `max_velocity` / `max_acceleration` gets 180 deg/s and 720 deg/s² (revolute) or 500 mm/s and
 //! 2000 mm/s² (prismatic). Unknown keys are errors.
@@ -25,7 +25,7 @@ pub use builtin::{DEFAULT_ROBOT, builtin_names, builtin_robot, builtin_source, l
 pub use error::{RobotFileError, RobotSource};
 pub use file::{
     DEFAULT_MAX_TOOL_SPEED, DEFAULT_PRISMATIC_MAX_ACCELERATION, DEFAULT_PRISMATIC_MAX_VELOCITY,
-    DEFAULT_REVOLUTE_MAX_ACCELERATION, DEFAULT_REVOLUTE_MAX_VELOCITY, parse_robot,
+    DEFAULT_REVOLUTE_MAX_ACCELERATION, DEFAULT_REVOLUTE_MAX_VELOCITY, default_ready, parse_robot,
 };
 
 /// Which Denavit–Hartenberg convention the rows of a robot use.
@@ -173,7 +173,8 @@ pub struct Robot {
     /// One-line description (robot file `description`, optional; empty when absent).
     pub description: String,
     /// Joint values of the READY pose, one per joint, deg or mm (robot file `ready`, optional;
-    /// default all zeros). Always within the joint limits.
+    /// default [`default_ready`]: each joint's zero clamped into its limits). Always within
+    /// the joint limits.
     pub ready: Vec<f64>,
     /// Nominal tool-point speed, mm/s: what `SPEED 100` means for straight-line motions (robot
     /// file `max_tool_speed`, optional; default [`DEFAULT_MAX_TOOL_SPEED`]).
