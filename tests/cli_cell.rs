@@ -240,6 +240,9 @@ fn repl_without_files_is_in_the_empty_cell() {
     let empty = repl_script(&[], script);
     assert!(!empty.contains("collision"), "{empty}");
     let tower = repl_script(&["--cell", "tower"], script);
-    assert!(tower.contains("collision with D: "), "{tower}");
-    assert!(tower.contains("(cell tower, built in)"), "{tower}");
+    // Reported with the DO that caused it, not with a later command.
+    let (with_do, later) = tower.split_once(". WHERE\n").unwrap();
+    assert!(with_do.contains("collision with D: "), "{tower}");
+    assert!(with_do.contains("(cell tower, built in)"), "{tower}");
+    assert!(!later.contains("rpl::"), "{tower}");
 }

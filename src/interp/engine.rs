@@ -489,28 +489,18 @@ impl Engine {
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
                     self.tick(instr.line);
+                    // A collision in this period fails the motion now, where the arm is,
+                    // not when the statement waiting for it gets to run.
+                    if let Some(err) = self.motion_fault() {
+                        return self.handle_error(err, instr);
+                    }
                     return self.after_waiting_period(instr);
                 }
                 self.execute(instr, &program, host)
             }
         };
-        let result = match self.controller.take_collision() {
-            Some(hit) => Err(RuntimeError::new(
-                RuntimeErrorKind::Collision {
-                    object: hit.object,
-                    cell: self.controller.cell().origin.clone(),
-                    depth: hit.depth,
-                },
-                self.motion_span,
-            )),
-            None => result,
-        };
-        // A servo that did not settle fails the program at its motion, like a collision.
-        let result = match self.controller.take_servo_fault() {
-            Some(fault) => Err(RuntimeError::new(
-                RuntimeErrorKind::Servo(fault),
-                self.motion_span,
-            )),
+        let result = match self.motion_fault() {
+            Some(err) => Err(err),
             None => result,
         };
         let outcome = match result {
@@ -765,6 +755,24 @@ impl Engine {
 
     /// After a control period in which the statement `instr` waits: reactions are tested every
     /// period, so a REACT or REACTI can interrupt the wait.
+    /// A collision, or a servo that did not settle, since the last look: the error of the
+    /// motion in progress (at its statement's span).
+    fn motion_fault(&mut self) -> Option<RuntimeError> {
+        if let Some(hit) = self.controller.take_collision() {
+            return Some(RuntimeError::new(
+                RuntimeErrorKind::Collision {
+                    object: hit.object,
+                    cell: self.controller.cell().origin.clone(),
+                    depth: hit.depth,
+                },
+                self.motion_span,
+            ));
+        }
+        self.controller
+            .take_servo_fault()
+            .map(|fault| RuntimeError::new(RuntimeErrorKind::Servo(fault), self.motion_span))
+    }
+
     fn after_waiting_period(&mut self, instr: &Instr) -> StepOutcome {
         match self.check_reactions(true) {
             Ok(true) => StepOutcome::Ran { line: instr.line },
