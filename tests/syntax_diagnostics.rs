@@ -53,6 +53,10 @@ cases! {
     missing_expression_after_assign: program("    x = ") => ["expected_expression"];
     motion_without_operand: program("    MOVE") => ["operand_count"];
     misspelled_keyword_transposed: program("    MVOE p1") => ["unknown_statement"];
+    keyword_as_set_target: program("    SET grasp = TRANS(500, 0, 300, 0, 180, 0)") => ["keyword_as_name"];
+    keyword_as_assigned_name: program("    move = 3") => ["keyword_as_name"];
+    keyword_as_indexed_name: program("    speed[2] = 50") => ["keyword_as_name"];
+    keyword_as_operand: program("    x = tool + 1") => ["keyword_as_name"];
     misspelled_keyword_signal: program("    SIGANL 1, -2") => ["unknown_statement"];
     if_without_end: program("    IF x > 1 THEN\n        MOVE a") => ["unclosed_block"];
     if_without_then: program("    IF x > 1\n        MOVE a\n    END") => ["expected_token"];
@@ -100,4 +104,47 @@ cases! {
     blocks_nested_too_deep: program(&format!("{}    MOVE a\n{}", "    IF a THEN\n".repeat(65), "    END\n".repeat(65))) => ["nesting_too_deep"];
     expression_nested_too_deep: program(&format!("    x = {}1{}", "(".repeat(40), ")".repeat(40))) => ["nesting_too_deep"];
     every_error_in_one_pass: program("    MOVE\n    x = (1 +\n    IF a = b THEN\n    END\n    SIGNAL\n    WAIT") => ["operand_count", "expected_expression", "assign_in_condition", "operand_count", "operand_count"];
+}
+
+/// Every keyword that can be mistaken for a name gets `keyword_as_name` where it is assigned or
+/// read, and both names its help suggests parse cleanly in its place.
+#[test]
+fn every_keyword_used_as_a_name_gets_a_working_rename() {
+    use rpl::lexer::Kw;
+    let structural = [
+        "THEN", "ELSE", "END", "DO", "UNTIL", "TO", "STEP", "OF", "BY", "VALUE", "ANY", "OR",
+        "XOR", "AND", "BOR", "BXOR", "MOD", "BAND",
+    ];
+    // Keywords that are values or functions in an expression (TRUE, PI, HERE, SPEED(1)) are
+    // not misread there.
+    let values = [
+        "NOT", "TRUE", "FALSE", "ON", "OFF", "PI", "NULL", "HERE", "SPEED",
+    ];
+    for keyword in Kw::ALL {
+        let word = keyword.as_str().to_ascii_lowercase();
+        if structural.contains(&keyword.as_str()) {
+            continue;
+        }
+        let mut sources = vec![program(&format!("    {word} = 3"))];
+        if !values.contains(&keyword.as_str()) {
+            sources.push(program(&format!("    x = {word} + 1")));
+        }
+        for source in sources {
+            let diagnostics = parse(&source).diagnostics;
+            let codes: Vec<&str> = diagnostics.iter().map(|d| d.code.as_str()).collect();
+            assert_eq!(codes, ["rpl::syntax::keyword_as_name"], "{source}");
+            let help = diagnostics[0].help.clone().unwrap();
+            let suggested: Vec<&str> = help.split('`').skip(1).step_by(2).take(2).collect();
+            assert_eq!(
+                suggested,
+                [format!("my.{word}"), format!("{word}.1")],
+                "{help}"
+            );
+            for name in suggested {
+                let renamed = source.replacen(&format!(" {word} "), &format!(" {name} "), 1);
+                let diagnostics = parse(&renamed).diagnostics;
+                assert!(diagnostics.is_empty(), "{renamed}: {diagnostics:?}");
+            }
+        }
+    }
 }

@@ -56,6 +56,9 @@ codes! {
     MisplacedFormat => "misplaced_format",
         "A format specifier (`/F8.2`) where a value is needed: outside TYPE items and $ENCODE \
          arguments.";
+    KeywordAsName => "keyword_as_name",
+        "A keyword where a name is needed, such as `SET grasp = ...` or `move = 3`: keywords \
+         cannot name variables.";
     UnknownFunction => "unknown_function",
         "A name followed by `(` that is not a built-in function.";
     UnsupportedFunction => "unsupported_function",

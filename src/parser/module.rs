@@ -220,6 +220,10 @@ fn fix_assign_in_condition(tokens: &mut [lexer::Spanned<'_>], errors: &mut Vec<S
     let Some((first, _)) = tokens.get(start) else {
         return;
     };
+    // `wait = 3`: a keyword as an assigned name (reported by the statement parser), no condition.
+    if matches!(tokens.get(start + 1), Some((Token::Assign, _))) {
+        return;
+    }
     let (mut in_condition, stop) = match first.keyword() {
         Some(Kw::If) => (true, Some(Kw::Then)),
         Some(Kw::While) => (true, Some(Kw::Do)),

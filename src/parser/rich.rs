@@ -4,7 +4,7 @@ use chumsky::error::{Rich, RichPattern, RichReason};
 
 use super::error::{Code, SyntaxError};
 use crate::ast::Span;
-use crate::lexer::Token;
+use crate::lexer::{Kw, Token, Word};
 
 /// Turns a chumsky error into a diagnostic saying what was expected and what was found.
 pub(crate) fn convert_rich(error: &Rich<'_, Token<'_>, Span>) -> SyntaxError {
@@ -64,6 +64,12 @@ pub(crate) fn convert_rich(error: &Rich<'_, Token<'_>, Span>) -> SyntaxError {
     if expected.iter().any(|text| !NOISE.contains(&text.as_str())) {
         expected.retain(|text| !NOISE.contains(&text.as_str()));
     }
+    if wants_expression
+        && let Some(Token::Word(Word::Kw(keyword))) = error.found()
+        && could_be_a_name(*keyword)
+    {
+        return keyword_as_name(*keyword, span);
+    }
     let list = join_alternatives(&expected);
     let code = if wants_expression {
         Code::ExpectedExpression
@@ -85,6 +91,47 @@ pub(crate) fn convert_rich(error: &Rich<'_, Token<'_>, Span>) -> SyntaxError {
         diagnostic = diagnostic.with_help("`=` assigns, `==` compares");
     }
     diagnostic
+}
+
+/// Whether a keyword found where an operand is expected was most likely meant as a name: every
+/// keyword but the words that only join or end other constructs (`THEN`, `TO`, `AND`, ...).
+fn could_be_a_name(keyword: Kw) -> bool {
+    !matches!(
+        keyword,
+        Kw::Then
+            | Kw::Else
+            | Kw::End
+            | Kw::Do
+            | Kw::Until
+            | Kw::To
+            | Kw::Step
+            | Kw::Of
+            | Kw::By
+            | Kw::Value
+            | Kw::Any
+            | Kw::Or
+            | Kw::Xor
+            | Kw::And
+            | Kw::Bor
+            | Kw::Bxor
+            | Kw::Mod
+            | Kw::Band
+    )
+}
+
+/// `grasp` used as a name: the keyword, and a name to use instead.
+pub(crate) fn keyword_as_name(keyword: Kw, span: Span) -> SyntaxError {
+    let upper = keyword.as_str();
+    let lower = upper.to_ascii_lowercase();
+    SyntaxError::new(
+        Code::KeywordAsName,
+        format!("`{lower}` is the keyword {upper} and cannot name a variable"),
+        span,
+        format!("the keyword {upper}"),
+    )
+    .with_help(format!(
+        "rename it, for example `my.{lower}` or `{lower}.1` (names may contain `.` and `_`)"
+    ))
 }
 
 fn join_alternatives(items: &[String]) -> String {

@@ -182,6 +182,13 @@ pub(crate) fn parse_line<'t, 'src: 't>(
         head,
     };
     line.kind = match first {
+        // `grasp = 3`, `move[2] = 1`: a keyword as the assigned name.
+        Token::Word(Word::Kw(keyword)) if assigns_to_first_word(rest) => {
+            builder
+                .errors
+                .push(super::rich::keyword_as_name(keyword, head));
+            LineKind::Simple(StmtKind::Error { body: Vec::new() })
+        }
         Token::Word(Word::Kw(keyword)) => builder.keyword(keyword, &rest[1..]),
         Token::Word(Word::Name(word)) => builder.named(word, rest, source, span),
         Token::StringName(_) | Token::PointName(_) => builder.assignment(rest, false),
@@ -199,6 +206,31 @@ pub(crate) fn parse_line<'t, 'src: 't>(
         }
     };
     line
+}
+
+/// Whether a line's first word is followed by `=`, or by a bracketed index and then `=`: an
+/// assignment to it, whatever the word is (no statement keyword is followed by either).
+fn assigns_to_first_word(tokens: &[(Token<'_>, Span)]) -> bool {
+    match tokens.get(1).map(|(token, _)| token) {
+        Some(Token::Assign) => true,
+        Some(Token::LBracket) => {
+            let mut depth = 0usize;
+            for (index, (token, _)) in tokens.iter().enumerate().skip(1) {
+                match token {
+                    Token::LBracket => depth += 1,
+                    Token::RBracket => {
+                        depth = depth.saturating_sub(1);
+                        if depth == 0 {
+                            return matches!(tokens.get(index + 1), Some((Token::Assign, _)));
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            false
+        }
+        _ => false,
+    }
 }
 
 pub(super) struct Builder<'a, 't, 'src> {
