@@ -430,7 +430,14 @@ fn exit_codes_for_missing_paths_no_tests_and_missing_golden_files() {
     std::fs::copy(programs_dir().join("io.rpl"), dir.join("io.rpl")).unwrap();
     let out = rpl(&["test", dir.join("io.rpl").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(stdout(&out).contains("rpl test --bless"));
+    assert!(
+        stdout(&out).contains(&format!(
+            "rpl test {} --bless",
+            dir.join("io.rpl").display()
+        )),
+        "{}",
+        stdout(&out)
+    );
     // A program that stops with a runtime error fails.
     std::fs::write(dir.join("bad.rpl"), ".PROGRAM bad()\n    x = 1 / 0\n.END\n").unwrap();
     std::fs::write(dir.join("bad.golden.csv"), "t,j1\n").unwrap();
@@ -473,4 +480,58 @@ fn golden_tool_columns_are_the_forward_kinematics_of_the_joint_columns() {
             assert!((0.0..=80.0).contains(&v[13]));
         }
     }
+}
+
+/// A directory of programs without golden files: `rpl test DIR` finds no test and names the
+/// command that makes them; `rpl test DIR --bless` writes each one's first golden files and
+/// says so per file; then `rpl test DIR` passes them; blessing again is not "new".
+#[test]
+fn bless_on_a_directory_makes_the_first_golden_files_of_new_programs() {
+    let dir = scratch("bless-new");
+    let dir_arg = dir.to_str().unwrap();
+    for name in ["io", "square"] {
+        std::fs::copy(
+            programs_dir().join(format!("{name}.rpl")),
+            dir.join(format!("{name}.rpl")),
+        )
+        .unwrap();
+    }
+    let out = rpl(&["test", dir_arg]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no tests under"), "{err}");
+    assert!(
+        err.contains(&format!(
+            "2 programs have no golden trace yet; `rpl test {dir_arg} --bless`"
+        )),
+        "{err}"
+    );
+
+    let out = rpl(&["test", dir_arg, "--bless"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
+    let text = stdout(&out);
+    for name in ["io", "square"] {
+        let line = text
+            .lines()
+            .find(|l| {
+                l.starts_with(&format!(
+                    "blessed {}",
+                    dir.join(format!("{name}.rpl")).display()
+                ))
+            })
+            .unwrap_or_else(|| panic!("{name} not blessed:\n{text}"));
+        assert!(line.ends_with("(new test)"), "{line}");
+        // The first golden trace is the example's own (both run in the empty cell).
+        let written = std::fs::read_to_string(dir.join(format!("{name}.golden.csv"))).unwrap();
+        let shipped =
+            std::fs::read_to_string(programs_dir().join(format!("{name}.golden.csv"))).unwrap();
+        assert_eq!(written, shipped, "{name}");
+    }
+    assert_eq!(text.lines().last().unwrap(), "2 blessed, 0 failed");
+
+    let out = rpl(&["test", dir_arg]);
+    assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
+    assert_eq!(stdout(&out).lines().last().unwrap(), "2 passed, 0 failed");
+    let again = stdout(&rpl(&["test", dir_arg, "--bless"]));
+    assert!(!again.contains("(new test)"), "{again}");
 }

@@ -7,13 +7,14 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use super::{Status, eprint_diagnostic};
-use crate::golden::{RunOptions, run_tests};
+use crate::golden::{RunOptions, discover_new, run_tests};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Programs or directories to search for tests (default: the current directory)
     pub paths: Vec<PathBuf>,
-    /// Write or update the golden files (NAME.golden.csv, NAME.golden.jsonl) instead of comparing
+    /// Write or update the golden files (NAME.golden.csv, NAME.golden.jsonl) instead of comparing;
+    /// a directory's programs without golden files get their first ones
     #[arg(long)]
     pub bless: bool,
     /// Only the test of this name (a program file's stem); repeatable
@@ -40,10 +41,22 @@ pub fn run(args: Args) -> Status {
     };
     if summary.results.is_empty() {
         let searched: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+        let searched = searched.join(" ");
         eprintln!(
-            "rpl test: no tests under {} (a test is NAME.rpl with NAME.golden.csv or NAME.test.toml next to it)",
-            searched.join(" ")
+            "rpl test: no tests under {searched} (a test is NAME.rpl with NAME.golden.csv or NAME.test.toml next to it)"
         );
+        // Programs that would be tests once blessed: say how to make them so.
+        let new = discover_new(&paths).map_or(0, |cases| cases.len());
+        if new > 0 {
+            let (programs, their) = if new == 1 {
+                ("1 program has", "its")
+            } else {
+                (&*format!("{new} programs have"), "their")
+            };
+            eprintln!(
+                "rpl test: {programs} no golden trace yet; `rpl test {searched} --bless` writes {their} first golden files"
+            );
+        }
         return Status::BadInput;
     }
     // A closed stdout (`rpl test | head`) ends the printing, not the run: the exit status still

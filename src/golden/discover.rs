@@ -1,6 +1,7 @@
 //! Finding golden tests under paths. A test is a program `NAME.rpl` (or `NAME.v2`) with a sibling
 //! golden trace `NAME.golden.csv` or sidecar `NAME.test.toml`; a program file named on the command
-//! line is a test even without them (so `--bless` can create its golden files).
+//! line is a test even without them (so `--bless` can create its golden files), and so is every
+//! program of a directory when new tests are wanted ([`discover_new`], `rpl test DIR --bless`).
 
 use std::path::{Path, PathBuf};
 
@@ -63,6 +64,16 @@ fn is_program(path: &Path) -> bool {
 /// recursively (skipping hidden directories and `target`) for declared tests; a program file is
 /// taken as it is. A path that does not exist, or a file that is not a program, is an error.
 pub fn discover(paths: &[PathBuf]) -> Result<Vec<TestCase>, GoldenError> {
+    discover_programs(paths, false)
+}
+
+/// As [`discover`], but a directory's programs without golden files or a sidecar are tests
+/// too: the tests `rpl test DIR --bless` writes the first golden files of.
+pub fn discover_new(paths: &[PathBuf]) -> Result<Vec<TestCase>, GoldenError> {
+    discover_programs(paths, true)
+}
+
+fn discover_programs(paths: &[PathBuf], with_new: bool) -> Result<Vec<TestCase>, GoldenError> {
     let mut programs = Vec::new();
     for path in paths {
         if path.is_dir() {
@@ -71,7 +82,7 @@ pub fn discover(paths: &[PathBuf]) -> Result<Vec<TestCase>, GoldenError> {
             programs.extend(
                 found
                     .into_iter()
-                    .filter(|p| TestCase::for_program(p).is_declared()),
+                    .filter(|p| with_new || TestCase::for_program(p).is_declared()),
             );
         } else if path.is_file() && is_program(path) {
             programs.push(path.clone());

@@ -16,7 +16,7 @@ mod sidecar;
 pub use compare::{
     Deviation, Divergence, Trace, TraceComparison, compare_events, compare_traces, is_joint_column,
 };
-pub use discover::{TestCase, discover};
+pub use discover::{TestCase, discover, discover_new};
 pub use runner::{
     Outcome, Recording, RunOptions, Summary, TestResult, record, run_test, run_tests,
 };

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::GoldenError;
 use super::compare::{Trace, compare_events, compare_traces};
-use super::discover::{TestCase, discover};
+use super::discover::{TestCase, discover, discover_new};
 use super::sidecar::TestConfig;
 use crate::cell::resolve_program_cell;
 use crate::fsutil::write_atomic;
@@ -32,8 +32,8 @@ pub enum Outcome {
     Passed { samples: usize, duration: f64 },
     /// A difference, or the program could not run: the report, lines indented by two spaces.
     Failed { report: String },
-    /// Golden files written.
-    Blessed { written: Vec<PathBuf> },
+    /// Golden files written; `new` when the program had none before.
+    Blessed { written: Vec<PathBuf>, new: bool },
 }
 
 /// A test and how it ended.
@@ -81,9 +81,10 @@ impl fmt::Display for TestResult {
                 writeln!(f, "ok      {program} ({samples} samples, {duration:.3} s)")
             }
             Outcome::Failed { report } => write!(f, "FAILED  {program}\n{report}"),
-            Outcome::Blessed { written } => {
+            Outcome::Blessed { written, new } => {
                 let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-                writeln!(f, "blessed {program}: wrote {}", names.join(", "))
+                let new = if *new { " (new test)" } else { "" };
+                writeln!(f, "blessed {program}: wrote {}{new}", names.join(", "))
             }
         }
     }
@@ -214,8 +215,9 @@ pub fn run_test(case: &TestCase, bless: bool) -> Outcome {
     if !bless && !case.golden_trace.is_file() {
         return Outcome::Failed {
             report: format!(
-                "  no golden trace {}: run `rpl test --bless` to write it\n",
-                case.golden_trace.display()
+                "  no golden trace {}: run `rpl test {} --bless` to write it\n",
+                case.golden_trace.display(),
+                case.program.display()
             ),
         };
     }
@@ -231,6 +233,7 @@ pub fn run_test(case: &TestCase, bless: bool) -> Outcome {
 }
 
 fn bless_files(case: &TestCase, recording: &Recording) -> Outcome {
+    let new = !case.golden_trace.is_file();
     let mut written = Vec::new();
     let mut files = vec![(&case.golden_trace, &recording.trace)];
     // Events golden only where the program has events or had a golden events file.
@@ -245,7 +248,7 @@ fn bless_files(case: &TestCase, recording: &Recording) -> Outcome {
         }
         written.push(path.clone());
     }
-    Outcome::Blessed { written }
+    Outcome::Blessed { written, new }
 }
 
 fn compare(case: &TestCase, config: &TestConfig, recording: &Recording) -> Outcome {
@@ -297,7 +300,12 @@ fn compare(case: &TestCase, config: &TestConfig, recording: &Recording) -> Outco
 
 /// Finds the tests under `paths`, keeps those `options.only` names, and runs each.
 pub fn run_tests(paths: &[PathBuf], options: &RunOptions) -> Result<Summary, GoldenError> {
-    let mut cases = discover(paths)?;
+    // With --bless, a directory's programs without golden files become tests.
+    let mut cases = if options.bless {
+        discover_new(paths)?
+    } else {
+        discover(paths)?
+    };
     if !options.only.is_empty() {
         cases.retain(|c| options.only.contains(&c.name));
         let missing: Vec<&str> = options
