@@ -1,5 +1,7 @@
-//! Parser speed: throughput on typical program text (target >= 20 MB/s) and a 10,000-line
-//! module through the `--syntax-only` path (target < 100 ms).
+//! Parser speed: throughput on typical program text (target >= 20 MB/s), a 10,000-line
+//! module through the `--syntax-only` path (target < 100 ms), and the static checks of a
+//! generated 40,000-line program with 8,000 variables (target <= 100 ms; the 10,000-line,
+//! 2,000-variable one beside it shows the growth).
 
 use std::hint::black_box;
 
@@ -52,6 +54,77 @@ fn module_of_lines(lines: usize) -> String {
         copy += 1;
     }
     text
+}
+
+/// A generated program of the shape code generators write: one program of `lines` lines with
+/// `variables` AUTO reals, each assigned once at the start, then assignments, IF/ELSE blocks,
+/// WHILE loops and TYPE lines reading them, with a forward `IF ... THEN label` every 50 lines.
+fn generated_program(lines: usize, variables: usize) -> String {
+    let mut out = vec![".PROGRAM generated()".to_string()];
+    for first in (0..variables).step_by(10) {
+        let names: Vec<String> = (first..(first + 10).min(variables))
+            .map(|i| format!("v{i}"))
+            .collect();
+        out.push(format!("    AUTO REAL {}", names.join(", ")));
+    }
+    for i in 0..variables {
+        out.push(format!("    v{i} = {i}"));
+    }
+    let mut i = 0;
+    let mut label = 100;
+    while out.len() < lines - 1 {
+        let v = i % variables;
+        let a = (v * 7 + 3) % variables;
+        let b = (v * 13 + 5) % variables;
+        match i % 5 {
+            0 => out.push(format!("    v{v} = v{a} + v{b} * 2")),
+            1 => out.extend([
+                format!("    IF v{a} > v{b} THEN"),
+                format!("        v{v} = v{a} - 1"),
+                "    ELSE".to_string(),
+                format!("        v{v} = v{b} + 1"),
+                "    END".to_string(),
+            ]),
+            2 => out.extend([
+                format!("    WHILE v{v} < 10 DO"),
+                format!("        v{v} = v{v} + v{a}"),
+                "    END".to_string(),
+            ]),
+            3 if i % 50 == 3 => {
+                out.push(format!("    IF v{a} > 100 THEN {label}"));
+                out.push(format!("    TYPE v{v}"));
+                out.push(format!("{label} v{v} = v{b}"));
+                label += 1;
+            }
+            _ => out.push(format!("    TYPE v{v}, v{a}")),
+        }
+        i += 1;
+    }
+    out.push(".END".to_string());
+    out.join("\n") + "\n"
+}
+
+fn static_check_benches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("static_checks");
+    for (lines, variables) in [(10_000, 2_000), (40_000, 8_000)] {
+        let source = generated_program(lines, variables);
+        let parse = rpl::parser::parse(&source);
+        assert!(parse.diagnostics.is_empty(), "the generated program parses");
+        assert!(
+            rpl::check::check_module(&parse.module).is_empty(),
+            "every variable is assigned before it is read"
+        );
+        // A read before any assignment is still found at that scale.
+        let broken = source.replacen("    v1 = 1\n", "", 1);
+        let broken = rpl::parser::parse(&broken);
+        let found = rpl::check::check_module(&broken.module);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].code(), "rpl::check::read_before_assignment");
+        group.bench_function(format!("{lines}_lines_{variables}_variables"), |b| {
+            b.iter(|| rpl::check::check_module(black_box(&parse.module)))
+        });
+    }
+    group.finish();
 }
 
 fn benches(c: &mut Criterion) {
@@ -121,5 +194,5 @@ fn benches(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(parse_benches, benches);
+criterion_group!(parse_benches, benches, static_check_benches);
 criterion_main!(parse_benches);

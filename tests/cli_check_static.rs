@@ -1,5 +1,5 @@
-//! `rpl check --syntax-only` runs the static checks, with the programs and globals of every
-//! file on the command line known to the others.
+//! `rpl check` runs the static checks, with the programs and globals of every file on the
+//! command line known to the others; `rpl check --syntax-only` runs the parser alone.
 
 use std::process::Command;
 
@@ -19,13 +19,7 @@ fn static_check_errors_fail_the_check_with_their_codes() {
     let main = dir.join("main.rpl");
     std::fs::write(&main, MAIN).unwrap();
     let output = Command::new(env!("CARGO_BIN_EXE_rpl"))
-        .args([
-            "check",
-            "--syntax-only",
-            "--format",
-            "json",
-            main.to_str().unwrap(),
-        ])
+        .args(["check", "--format", "json", main.to_str().unwrap()])
         .output()
         .unwrap();
     assert_eq!(output.status.code(), Some(1), "{output:?}");
@@ -56,13 +50,66 @@ fn files_checked_together_know_each_other() {
     std::fs::write(&main, MAIN).unwrap();
     std::fs::write(&helper, HELPER).unwrap();
     let output = Command::new(env!("CARGO_BIN_EXE_rpl"))
-        .args([
-            "check",
-            "--syntax-only",
-            main.to_str().unwrap(),
-            helper.to_str().unwrap(),
-        ])
+        .args(["check", main.to_str().unwrap(), helper.to_str().unwrap()])
         .output()
         .unwrap();
     assert_eq!(output.status.code(), Some(0), "{output:?}");
+}
+
+/// `--syntax-only` is the parser alone: a module whose only problems are static-check errors
+/// passes it, and its help says so.
+#[test]
+fn syntax_only_runs_the_parser_alone() {
+    let dir = scratch("syntax-only");
+    let main = dir.join("main.rpl");
+    std::fs::write(&main, MAIN).unwrap();
+    let rpl = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_rpl"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let full = rpl(&["check", main.to_str().unwrap()]);
+    assert_eq!(full.status.code(), Some(1), "{full:?}");
+    let parser_only = rpl(&["check", "--syntax-only", main.to_str().unwrap()]);
+    assert_eq!(parser_only.status.code(), Some(0), "{parser_only:?}");
+    assert!(parser_only.stderr.is_empty(), "{parser_only:?}");
+    assert!(String::from_utf8_lossy(&parser_only.stdout).ends_with("main.rpl: ok\n"));
+    // A syntax error still fails it.
+    std::fs::write(&main, ".PROGRAM main()\n    x = \n.END\n").unwrap();
+    assert_eq!(
+        rpl(&["check", "--syntax-only", main.to_str().unwrap()])
+            .status
+            .code(),
+        Some(1)
+    );
+    let help = String::from_utf8_lossy(&rpl(&["check", "--help"]).stdout).into_owned();
+    assert!(
+        help.contains("Run the parser alone (lexing, parsing, block structure): no static checks"),
+        "{help}"
+    );
+}
+
+/// Static-check diagnostics are rendered at most 100 per file (all of them in JSON).
+#[test]
+fn human_output_caps_the_rendered_static_diagnostics() {
+    let dir = scratch("cap");
+    let main = dir.join("many.rpl");
+    let mut text = String::from(".PROGRAM many()\n");
+    for i in 0..150 {
+        text.push_str(&format!("    CALL missing{i}()\n"));
+    }
+    text.push_str(".END\n");
+    std::fs::write(&main, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(["check", main.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.matches("rpl::check::undefined_program").count(), 100);
+    assert!(
+        stderr.contains("... and 50 more static-check diagnostics"),
+        "{stderr}"
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("150 errors"));
 }

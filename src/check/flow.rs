@@ -20,6 +20,11 @@
 //!   argument of `DEFINED(x)` is not a read; an unsupported V+ statement may assign any name its
 //!   text mentions. Array elements are tracked per array.
 //! - Each variable is reported once per program, at its first offending read.
+//!
+//! Cost: the state is a bit set over the program's tracked (`AUTO`) variables, so a statement
+//! costs its own size, and a branch, a join or a jump copies or merges the set a machine word
+//! (64 variables) at a time; nothing is hashed per statement per variable. A loop head adds
+//! what its body assigns (one walk of the body per enclosing loop: at most 64 levels).
 
 use std::collections::{HashMap, HashSet};
 
@@ -28,15 +33,45 @@ use super::{CheckDiagnostic, Context, walk_stmts};
 use crate::ast::*;
 use crate::parser::Builtin;
 
-/// The variables that may be assigned at a point; `None` where the point is unreachable.
-type State = Option<HashSet<String>>;
+/// A set of tracked variables, by index, a bit each.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Bits(Vec<u64>);
+
+impl Bits {
+    fn empty(size: usize) -> Self {
+        Bits(vec![0; size.div_ceil(64)])
+    }
+
+    fn insert(&mut self, index: usize) {
+        self.0[index / 64] |= 1 << (index % 64);
+    }
+
+    fn contains(&self, index: usize) -> bool {
+        self.0[index / 64] & (1 << (index % 64)) != 0
+    }
+
+    /// Adds `other`'s members; whether any was new.
+    fn union_with(&mut self, other: &Bits) -> bool {
+        let mut grew = false;
+        for (word, more) in self.0.iter_mut().zip(&other.0) {
+            let joined = *word | more;
+            grew |= joined != *word;
+            *word = joined;
+        }
+        grew
+    }
+}
+
+/// The tracked variables that may be assigned at a point; `None` where the point is
+/// unreachable.
+type State = Option<Bits>;
 
 fn join(a: State, b: &State) -> State {
     match (a, b) {
         (None, b) => b.clone(),
         (a, None) => a,
         (Some(mut a), Some(b)) => {
-            a.extend(b.iter().cloned());
+            a.union_with(b);
             Some(a)
         }
     }
@@ -119,7 +154,14 @@ fn check_program(
             !assigned_anywhere.contains(key)
         }
     };
-    let tracked: HashSet<String> = auto.difference(&params).cloned().collect();
+    let mut tracked: Vec<&String> = auto.difference(&params).collect();
+    tracked.sort();
+    let tracked: HashMap<&str, usize> = tracked
+        .into_iter()
+        .enumerate()
+        .map(|(index, key)| (key.as_str(), index))
+        .collect();
+    let start = Some(Bits::empty(tracked.len()));
     let mut flow = Flow {
         tracked: &tracked,
         unassignable: &unassignable,
@@ -132,20 +174,21 @@ fn check_program(
     // Grow the label states to a fixpoint (each pass only adds names), then report once.
     loop {
         flow.changed = false;
-        flow.block(&program.body, Some(HashSet::new()));
+        flow.block(&program.body, start.clone());
         if !flow.changed {
             break;
         }
     }
     flow.report = true;
-    flow.block(&program.body, Some(HashSet::new()));
+    flow.block(&program.body, start);
     out.append(&mut flow.out);
 }
 
 struct Flow<'a> {
-    tracked: &'a HashSet<String>,
+    /// The tracked variables and their bit in a [`State`].
+    tracked: &'a HashMap<&'a str, usize>,
     unassignable: &'a dyn Fn(&str) -> bool,
-    label_in: HashMap<u32, HashSet<String>>,
+    label_in: HashMap<u32, Bits>,
     changed: bool,
     report: bool,
     reported: HashSet<String>,
@@ -162,10 +205,22 @@ impl Flow<'_> {
 
     fn jump(&mut self, label: u32, state: &State) {
         let Some(state) = state else { return };
-        let entry = self.label_in.entry(label).or_default();
-        for name in state {
-            if entry.insert(name.clone()) {
+        match self.label_in.get_mut(&label) {
+            Some(entry) => self.changed |= entry.union_with(state),
+            None => {
+                self.label_in.insert(label, state.clone());
                 self.changed = true;
+            }
+        }
+    }
+
+    /// Adds the tracked ones of `names` to `state`.
+    fn assign<'n>(&self, state: &mut State, names: impl IntoIterator<Item = &'n str>) {
+        if let Some(bits) = state {
+            for name in names {
+                if let Some(&index) = self.tracked.get(name) {
+                    bits.insert(index);
+                }
             }
         }
     }
@@ -182,7 +237,10 @@ impl Flow<'_> {
         let mut reads = Vec::new();
         collect_reads(expr, &mut reads);
         for name in reads {
-            let unassigned = self.tracked.contains(&name.key) && !assigned.contains(&name.key);
+            let unassigned = self
+                .tracked
+                .get(name.key.as_str())
+                .is_some_and(|&index| !assigned.contains(index));
             if (unassigned || (self.unassignable)(&name.key))
                 && self.report
                 && self.reported.insert(name.key.clone())
@@ -214,11 +272,14 @@ impl Flow<'_> {
     /// jumps to labels inside the body bring. An over-approximation of the fixpoint, computed
     /// in one walk, so nested loops cost no more than straight code.
     fn loop_head(&self, entry: State, body: &[Stmt]) -> State {
-        let mut head = entry?;
-        head.extend(writes_in(body));
+        let mut head = entry;
+        head.as_ref()?;
+        let writes = writes_in(body);
+        self.assign(&mut head, writes.iter().map(String::as_str));
+        let mut head = head?;
         for label in stmt_labels(body) {
             if let Some(jumped) = self.label_in.get(&label.value) {
-                head.extend(jumped.iter().cloned());
+                head.union_with(jumped);
             }
         }
         Some(head)
@@ -284,9 +345,7 @@ impl Flow<'_> {
                     self.read(step, &state);
                 }
                 let mut state = state;
-                if let (Some(set), Some(name)) = (&mut state, variable.name()) {
-                    set.insert(name.key.clone());
-                }
+                self.assign(&mut state, variable.name().map(|name| name.key.as_str()));
                 let head = self.loop_head(state, body);
                 let end_state = self.block(body, head.clone());
                 let end_state = self.arrive(end.label, end_state);
@@ -337,10 +396,9 @@ impl Flow<'_> {
                 if ends {
                     return None;
                 }
-                state.map(|mut set| {
-                    set.extend(effects.writes);
-                    set
-                })
+                let mut state = state;
+                self.assign(&mut state, effects.writes.iter().map(String::as_str));
+                state
             }
         }
     }
@@ -515,16 +573,25 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
 mod tests {
     use super::*;
 
-    fn set(names: &[&str]) -> State {
-        Some(names.iter().map(|name| name.to_string()).collect())
+    /// A state of 130 tracked variables (three words) holding `members`.
+    fn set(members: &[usize]) -> State {
+        let mut bits = Bits::empty(130);
+        for &index in members {
+            bits.insert(index);
+        }
+        Some(bits)
     }
 
     #[test]
     fn join_is_union_and_unreachable_is_its_identity() {
-        assert_eq!(join(None, &set(&["a"])), set(&["a"]));
-        assert_eq!(join(set(&["a"]), &None), set(&["a"]));
-        assert_eq!(join(set(&["a"]), &set(&["b"])), set(&["a", "b"]));
+        assert_eq!(join(None, &set(&[1])), set(&[1]));
+        assert_eq!(join(set(&[1]), &None), set(&[1]));
+        assert_eq!(join(set(&[1, 64]), &set(&[129])), set(&[1, 64, 129]));
         assert_eq!(join(None, &None), None);
+        let mut bits = set(&[0, 127]).unwrap();
+        assert!(!bits.union_with(&set(&[127]).unwrap()), "nothing new");
+        assert!(bits.union_with(&set(&[128]).unwrap()));
+        assert!(bits.contains(128) && bits.contains(0) && !bits.contains(63));
     }
 
     #[test]

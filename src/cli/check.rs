@@ -1,8 +1,7 @@
 //! `rpl check FILE... [--syntax-only] [--format human|json]`: the offline program test.
 //!
-//! Today it runs the syntax checks (lexer, parser, block structure). The static checks and the
-//! dry run in the cell are added by their own modules; `--syntax-only` will then skip the dry
-//! run. Exit status: 0 when no file has errors (warnings allowed), 1 when one has, 2 when a
+//! It runs the syntax checks (lexer, parser, block structure), then the static checks
+//! (`check_static.rs`); `--syntax-only` runs the parser alone. Exit status: 0 when no file has errors (warnings allowed), 1 when one has, 2 when a
 //! file cannot be read.
 
 use std::io::IsTerminal;
@@ -27,7 +26,7 @@ pub struct Args {
     /// Module files to check (`.rpl`, or `.v2` in V+ module format)
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Static checks only, no dry run
+    /// Run the parser alone (lexing, parsing, block structure): no static checks, no dry run
     #[arg(long)]
     pub syntax_only: bool,
     /// Output format
@@ -96,7 +95,13 @@ pub fn run(args: Args) -> Status {
     let mut unreadable = false;
     let mut all = Vec::new();
     let color = std::io::stderr().is_terminal();
-    let external = super::check_static::external(&args.files);
+    // The static checks know the programs and globals of every file; the parser alone needs
+    // nothing of the others.
+    let external = if args.syntax_only {
+        crate::check::External::default()
+    } else {
+        super::check_static::external(&args.files)
+    };
     for path in &args.files {
         let name = path.display().to_string();
         let source = match std::fs::read(path) {
@@ -110,7 +115,11 @@ pub fn run(args: Args) -> Status {
             }
         };
         let parse = parser::parse(&source);
-        let checks = super::check_static::checks(&parse, &external);
+        let checks = if args.syntax_only {
+            Vec::new()
+        } else {
+            super::check_static::checks(&parse, &external)
+        };
         let errors = parse.diagnostics.iter().filter(|d| d.is_error()).count() + checks.len();
         let warnings = parse.diagnostics.len() + checks.len() - errors;
         failed |= errors > 0;
@@ -132,7 +141,20 @@ pub fn run(args: Args) -> Status {
                         parse.diagnostics.len() - MAX_RENDERED
                     );
                 }
-                super::check_static::eprint(&name, &source, &checks, color);
+                // Together with the syntax diagnostics, at most MAX_RENDERED per file.
+                let room = MAX_RENDERED.saturating_sub(parse.diagnostics.len());
+                super::check_static::eprint(
+                    &name,
+                    &source,
+                    &checks[..checks.len().min(room)],
+                    color,
+                );
+                if checks.len() > room {
+                    eprintln!(
+                        "... and {} more static-check diagnostics in {name} (all are listed with --format json)",
+                        checks.len() - room
+                    );
+                }
                 if errors == 0 && warnings == 0 {
                     println!("{name}: ok");
                 } else {
