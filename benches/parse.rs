@@ -114,8 +114,11 @@ fn static_check_benches(c: &mut Criterion) {
             rpl::check::check_module(&parse.module).is_empty(),
             "every variable is assigned before it is read"
         );
-        // A read before any assignment is still found at that scale.
-        let broken = source.replacen("    v1 = 1\n", "", 1);
+        // A read before any assignment is still found at that scale: one more AUTO variable,
+        // read at the end and assigned nowhere.
+        let broken = source
+            .replacen("    AUTO REAL ", "    AUTO REAL w\n    AUTO REAL ", 1)
+            .replace(".END\n", "    TYPE w\n.END\n");
         let broken = rpl::parser::parse(&broken);
         let found = rpl::check::check_module(&broken.module);
         assert_eq!(found.len(), 1, "{found:?}");

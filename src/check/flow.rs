@@ -26,6 +26,7 @@
 //! (64 variables) at a time; nothing is hashed per statement per variable. A loop head adds
 //! what its body assigns (one walk of the body per enclosing loop: at most 64 levels).
 
+use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
 
 use super::names::{label_target, stmt_labels};
@@ -89,8 +90,9 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
             assigned_anywhere.extend(section.entries.iter().map(|e| e.name.key.clone()));
         }
     }
-    for program in &context.programs {
-        assigned_anywhere.extend(program_writes(program));
+    let writes: Vec<HashSet<String>> = context.programs.iter().map(|p| program_writes(p)).collect();
+    for (program, writes) in context.programs.iter().zip(&writes) {
+        assigned_anywhere.extend(writes.iter().cloned());
         walk_stmts(&program.body, &mut |stmt| {
             if let StmtKind::Declare {
                 class: DeclClass::Global,
@@ -102,8 +104,8 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
             }
         });
     }
-    for program in &context.programs {
-        check_program(program, &assigned_anywhere, out);
+    for (program, writes) in context.programs.iter().zip(&writes) {
+        check_program(program, writes, &assigned_anywhere, out);
     }
 }
 
@@ -117,7 +119,7 @@ fn writes_in(stmts: &[Stmt]) -> HashSet<String> {
     let mut writes = HashSet::new();
     walk_stmts(stmts, &mut |stmt| {
         let effects = effects(&stmt.kind);
-        writes.extend(effects.writes);
+        writes.extend(effects.writes.into_iter().map(Cow::into_owned));
         if let StmtKind::For { variable, .. } = &stmt.kind {
             writes.extend(variable.name().map(|name| name.key.clone()));
         }
@@ -127,6 +129,7 @@ fn writes_in(stmts: &[Stmt]) -> HashSet<String> {
 
 fn check_program(
     program: &Program,
+    own_writes: &HashSet<String>,
     assigned_anywhere: &HashSet<String>,
     out: &mut Vec<CheckDiagnostic>,
 ) {
@@ -143,7 +146,6 @@ fn check_program(
             set.extend(names.iter().map(|d| d.name.key.clone()));
         }
     });
-    let own_writes = program_writes(program);
     // Names no statement anywhere can assign: every read of them is reported.
     let unassignable = |key: &str| {
         if params.contains(key) || auto.contains(key) {
@@ -165,22 +167,24 @@ fn check_program(
     let mut flow = Flow {
         tracked: &tracked,
         unassignable: &unassignable,
+        classes: HashMap::new(),
         label_in: HashMap::new(),
         changed: false,
-        report: false,
         reported: HashSet::new(),
         out: Vec::new(),
     };
-    // Grow the label states to a fixpoint (each pass only adds names), then report once.
+    // Grow the label states to a fixpoint (each pass only adds names). A pass that changes no
+    // label state read every label in its final state, so its reports are the answer: code
+    // without jumps takes one pass, code with forward jumps only two.
     loop {
         flow.changed = false;
+        flow.reported.clear();
+        flow.out.clear();
         flow.block(&program.body, start.clone());
         if !flow.changed {
             break;
         }
     }
-    flow.report = true;
-    flow.block(&program.body, start);
     out.append(&mut flow.out);
 }
 
@@ -188,15 +192,27 @@ struct Flow<'a> {
     /// The tracked variables and their bit in a [`State`].
     tracked: &'a HashMap<&'a str, usize>,
     unassignable: &'a dyn Fn(&str) -> bool,
+    /// What each name read so far is, so a read costs one lookup.
+    classes: HashMap<&'a str, Class>,
     label_in: HashMap<u32, Bits>,
     changed: bool,
-    report: bool,
     reported: HashSet<String>,
     out: Vec<CheckDiagnostic>,
 }
 
-impl Flow<'_> {
-    fn block(&mut self, stmts: &[Stmt], mut state: State) -> State {
+/// What a read of a name needs to be checked against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    /// An AUTO variable: its bit in the state.
+    Tracked(usize),
+    /// Nothing can assign it: every read is reported.
+    Unassignable,
+    /// Something may assign it: never reported.
+    Free,
+}
+
+impl<'a> Flow<'a> {
+    fn block(&mut self, stmts: &'a [Stmt], mut state: State) -> State {
         for stmt in stmts {
             state = self.stmt(stmt, state);
         }
@@ -232,19 +248,30 @@ impl Flow<'_> {
         }
     }
 
-    fn read(&mut self, expr: &Expr, state: &State) {
+    fn class(&mut self, key: &'a str) -> Class {
+        if let Some(&class) = self.classes.get(key) {
+            return class;
+        }
+        let class = match self.tracked.get(key) {
+            Some(&index) => Class::Tracked(index),
+            None if (self.unassignable)(key) => Class::Unassignable,
+            None => Class::Free,
+        };
+        self.classes.insert(key, class);
+        class
+    }
+
+    fn read(&mut self, expr: &'a Expr, state: &State) {
         let Some(assigned) = state else { return };
         let mut reads = Vec::new();
         collect_reads(expr, &mut reads);
         for name in reads {
-            let unassigned = self
-                .tracked
-                .get(name.key.as_str())
-                .is_some_and(|&index| !assigned.contains(index));
-            if (unassigned || (self.unassignable)(&name.key))
-                && self.report
-                && self.reported.insert(name.key.clone())
-            {
+            let (unassigned, report) = match self.class(&name.key) {
+                Class::Tracked(index) => (!assigned.contains(index), !assigned.contains(index)),
+                Class::Unassignable => (false, true),
+                Class::Free => (false, false),
+            };
+            if report && self.reported.insert(name.key.clone()) {
                 let help = if unassigned {
                     format!(
                         "assign `{0}` on every path before this line, or test it first with \
@@ -285,7 +312,7 @@ impl Flow<'_> {
         Some(head)
     }
 
-    fn stmt(&mut self, stmt: &Stmt, state: State) -> State {
+    fn stmt(&mut self, stmt: &'a Stmt, state: State) -> State {
         let state = self.arrive(stmt.label, state);
         match &stmt.kind {
             StmtKind::If {
@@ -397,13 +424,13 @@ impl Flow<'_> {
                     return None;
                 }
                 let mut state = state;
-                self.assign(&mut state, effects.writes.iter().map(String::as_str));
+                self.assign(&mut state, effects.writes.iter().map(|name| name.as_ref()));
                 state
             }
         }
     }
 
-    fn target_indices(&mut self, target: &Target, state: &State) {
+    fn target_indices(&mut self, target: &'a Target, state: &State) {
         if let TargetKind::Element { indices, .. } = &target.kind {
             for index in indices {
                 self.read(index, state);
@@ -464,12 +491,12 @@ fn indices(target: &Target) -> Vec<&Expr> {
 /// What a one-line statement reads (expressions evaluated, in order) and assigns.
 struct Effects<'a> {
     reads: Vec<&'a Expr>,
-    writes: Vec<String>,
+    writes: Vec<Cow<'a, str>>,
 }
 
 fn effects(kind: &StmtKind) -> Effects<'_> {
     let mut reads: Vec<&Expr> = Vec::new();
-    let mut writes: Vec<String> = Vec::new();
+    let mut writes: Vec<Cow<'_, str>> = Vec::new();
     match kind {
         StmtKind::Assign {
             target: t, value, ..
@@ -478,16 +505,16 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
         | StmtKind::Decompose { target: t, value } => {
             reads.extend(indices(t));
             reads.push(value);
-            writes.extend(t.name().map(|name| name.key.clone()));
+            writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
         }
         StmtKind::Here { target: t } => {
             reads.extend(indices(t));
-            writes.extend(t.name().map(|name| name.key.clone()));
+            writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
         }
         StmtKind::Prompt { text, target: t } => {
             reads.push(text);
             reads.extend(indices(t));
-            writes.extend(t.name().map(|name| name.key.clone()));
+            writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
         }
         StmtKind::Declare { names, .. } => {
             reads.extend(
@@ -543,11 +570,11 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
                 match &arg.kind {
                     // Passed by reference: the callee may assign it.
                     ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
-                        writes.push(name.key.clone());
+                        writes.push(Cow::from(name.key.as_str()));
                     }
                     ExprKind::Element { array, indices } => {
                         reads.extend(indices);
-                        writes.push(array.key.clone());
+                        writes.push(Cow::from(array.key.as_str()));
                     }
                     _ => reads.push(arg),
                 }
@@ -561,7 +588,7 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             writes.extend(
                 text.split(|c: char| !(c.is_ascii_alphanumeric() || "._$#".contains(c)))
                     .filter(|word| !word.is_empty())
-                    .map(str::to_ascii_lowercase),
+                    .map(|word| Cow::from(word.to_ascii_lowercase())),
             );
         }
         _ => {}

@@ -173,40 +173,35 @@ impl<'m> Context<'m> {
 fn walk_stmts<'a>(stmts: &'a [Stmt], visit: &mut impl FnMut(&'a Stmt)) {
     for stmt in stmts {
         visit(stmt);
-        for body in child_bodies(stmt) {
-            walk_stmts(body, visit);
-        }
-    }
-}
-
-/// The statement lists nested directly in a statement.
-fn child_bodies(stmt: &Stmt) -> Vec<&[Stmt]> {
-    match &stmt.kind {
-        StmtKind::If {
-            then_body,
-            else_body,
-            ..
-        } => {
-            let mut bodies = vec![then_body.as_slice()];
-            if let Some((_, body)) = else_body {
-                bodies.push(body);
+        // The statement lists nested directly in the statement (no list is built: the checks
+        // walk every program several times).
+        match &stmt.kind {
+            StmtKind::If {
+                then_body,
+                else_body,
+                ..
+            } => {
+                walk_stmts(then_body, visit);
+                if let Some((_, body)) = else_body {
+                    walk_stmts(body, visit);
+                }
             }
-            bodies
-        }
-        StmtKind::While { body, .. }
-        | StmtKind::DoUntil { body, .. }
-        | StmtKind::For { body, .. }
-        | StmtKind::Error { body } => vec![body],
-        StmtKind::Case {
-            leading, arms, any, ..
-        } => {
-            let mut bodies = vec![leading.as_slice()];
-            bodies.extend(arms.iter().map(|arm| arm.body.as_slice()));
-            if let Some(any) = any {
-                bodies.push(&any.body);
+            StmtKind::While { body, .. }
+            | StmtKind::DoUntil { body, .. }
+            | StmtKind::For { body, .. }
+            | StmtKind::Error { body } => walk_stmts(body, visit),
+            StmtKind::Case {
+                leading, arms, any, ..
+            } => {
+                walk_stmts(leading, visit);
+                for arm in arms {
+                    walk_stmts(&arm.body, visit);
+                }
+                if let Some(any) = any {
+                    walk_stmts(&any.body, visit);
+                }
             }
-            bodies
+            _ => {}
         }
-        _ => Vec::new(),
     }
 }
