@@ -105,10 +105,10 @@ fn a_misplaced_location_shows_in_the_final_state_of_the_cell() {
     // 26 mm above it (A's bottom at 275 − 25 = 250), and lands on the table (centre 225); B,
     // put at P_B2 over C, falls onto C's top (250): centre 275. The tower is not built, and
     // the cell shows it.
-    let taught = "p.a1     -1 0 0   0 1 0   0 0 -1   550 -150  275";
+    let taught = " p.a1  -1 0 0   0 1 0   0 0 -1   550 -150 275";
     let tower = tower_source();
     assert!(tower.contains(taught));
-    let wrong = tower.replace(taught, "p.a1     -1 0 0   0 1 0   0 0 -1   610 -150  275");
+    let wrong = tower.replace(taught, " p.a1  -1 0 0   0 1 0   0 0 -1   610 -150 275");
     let (mut e, _, _) = in_tower(&wrong);
     finished(&run(&mut e, None));
     let world = e.controller().world();

@@ -111,3 +111,55 @@ fn fmt_through_a_symbolic_link_rewrites_the_target_and_keeps_the_link() {
     );
     assert_eq!(std::fs::read_to_string(&file).unwrap(), CANONICAL);
 }
+
+/// `rpl fmt DIR`: every module file under the directory (recursively); `--check` reports each
+/// unformatted one and fails; a directory without module files is bad input.
+#[test]
+fn fmt_takes_directories() {
+    let dir = scratch("dir");
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::create_dir_all(dir.join(".hidden")).unwrap();
+    let files = [dir.join("a.rpl"), dir.join("sub").join("b.v2")];
+    for file in &files {
+        std::fs::write(file, MESSY).unwrap();
+    }
+    std::fs::write(dir.join(".hidden").join("c.rpl"), MESSY).unwrap();
+    std::fs::write(dir.join("notes.txt"), "not a module").unwrap();
+    let check = rpl(&["fmt", "--check", dir.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(1), "{check:?}");
+    let diff = String::from_utf8(check.stdout).unwrap();
+    for file in &files {
+        assert!(
+            diff.contains(&format!("--- {}\n", file.display())),
+            "{diff}"
+        );
+    }
+    assert!(
+        !diff.contains("c.rpl"),
+        "hidden directories are skipped: {diff}"
+    );
+    let write = rpl(&["fmt", dir.to_str().unwrap()]);
+    assert_eq!(write.status.code(), Some(0), "{write:?}");
+    for file in &files {
+        assert_eq!(std::fs::read_to_string(file).unwrap(), CANONICAL);
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.join(".hidden").join("c.rpl")).unwrap(),
+        MESSY
+    );
+    assert_eq!(
+        rpl(&["fmt", "--check", dir.to_str().unwrap()])
+            .status
+            .code(),
+        Some(0)
+    );
+    let empty = scratch("empty-dir");
+    assert_eq!(
+        rpl(&["fmt", empty.to_str().unwrap()]).status.code(),
+        Some(2)
+    );
+    // The shipped programs are formatted.
+    let programs = concat!(env!("CARGO_MANIFEST_DIR"), "/programs");
+    let shipped = rpl(&["fmt", "--check", programs]);
+    assert_eq!(shipped.status.code(), Some(0), "{shipped:?}");
+}

@@ -40,7 +40,7 @@ fn every_comment_survives_formatting_in_order() {
     // Including those the tree does not hold: on `.END` lines and on continuation lines of
     // data entries.
     let before = comments(MESSY);
-    assert_eq!(before.len(), 12, "the fixture has comments everywhere");
+    assert_eq!(before.len(), 16, "the fixture has comments everywhere");
     assert_eq!(comments(&format_module(MESSY).unwrap()), before);
 }
 
@@ -341,4 +341,60 @@ fn random_modules_keep_their_meaning_and_format_idempotently() {
         checked * 4 >= cases * 3,
         "only {checked} of {cases} random modules parsed"
     );
+}
+
+/// Trailing comments of consecutive lines start in one column, one space after the longest
+/// code among them; a line without one, a blank line or a comment line ends the run, and
+/// directive lines keep their comment one space after them.
+#[test]
+fn trailing_comments_of_consecutive_lines_line_up() {
+    let source = ".PROGRAM a() ; header\nx = 1 ; one\nlonger.name = 22 ; two\nMOVE p ; three\nBREAK\ny = 3 ; alone\n\nz = 4 ; after a blank\nwhile.x = 5 ; next\n; a comment line\nw = 6 ; new run\n.END ; end\n";
+    let formatted = format_module(source).unwrap();
+    assert_eq!(
+        formatted,
+        ".PROGRAM a() ; header\n    x = 1            ; one\n    longer.name = 22 ; two\n    MOVE p           ; three\n    BREAK\n    y = 3 ; alone\n\n    z = 4       ; after a blank\n    while.x = 5 ; next\n    ; a comment line\n    w = 6 ; new run\n.END ; end\n"
+    );
+    assert_eq!(format_module(&formatted).unwrap(), formatted);
+    // Widths count characters, not bytes.
+    let wide = format_module(".PROGRAM a()\n$s = \"ñandú\" ; n\nx = 12345678 ; m\n.END\n").unwrap();
+    assert!(
+        wide.contains("    $s = \"ñandú\" ; n\n    x = 12345678 ; m\n"),
+        "{wide}"
+    );
+}
+
+/// A transformation written over two lines becomes one line; every number column of the
+/// section's transformations is right-aligned at the same column.
+#[test]
+fn a_location_entry_is_one_line_with_aligned_columns() {
+    let source = ".LOCATIONS\np.a  -1 0 0  0 1 0\n   0 0 -1  550 150 225 ; a\nlong.name 1 0 0 0 1 0 0 0 1 -12.5 0 1000 ; b\n.END\n";
+    let formatted = format_module(source).unwrap();
+    let lines: Vec<&str> = formatted.lines().collect();
+    assert_eq!(lines.len(), 4, "{formatted}");
+    // The ends of the numbers: right-aligned columns are at the same offsets in both rows.
+    let ends = |line: &str| -> Vec<usize> {
+        let code = line.split(';').next().unwrap().trim_end();
+        let bytes = code.as_bytes();
+        (1..=bytes.len())
+            .filter(|&i| bytes[i - 1] != b' ' && (i == bytes.len() || bytes[i] == b' '))
+            .skip(1) // the name
+            .collect()
+    };
+    assert_eq!(ends(lines[1]).len(), 12, "{formatted}");
+    assert_eq!(ends(lines[1]), ends(lines[2]), "{formatted}");
+    // The comments line up too, and the meaning is kept.
+    assert_eq!(lines[1].find(';'), lines[2].find(';'));
+    assert!(without_spans(&parse(&formatted).module) == without_spans(&parse(source).module));
+}
+
+/// Every file under programs/ is formatted (as `.ci/run` checks with `rpl fmt --check`).
+#[test]
+fn every_shipped_program_is_fmt_clean() {
+    let files = program_files(&["programs"]);
+    assert!(files.len() >= 6, "{files:?}");
+    for path in files {
+        let source = std::fs::read_to_string(&path).unwrap();
+        let formatted = format_module(&source).unwrap();
+        assert!(formatted == source, "{} is not formatted", path.display());
+    }
 }

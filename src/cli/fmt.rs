@@ -1,4 +1,6 @@
-//! `rpl fmt FILE [--check]`: rewrite a module in canonical form (spec section 6).
+//! `rpl fmt PATH... [--check]`: rewrite modules in canonical form (spec section 6). A directory
+//! stands for every `.rpl` and `.v2` file under it (hidden directories and `target/` skipped),
+//! in path order.
 //!
 //! Without `--check` the file is rewritten in place atomically: the result goes to a temporary
 //! file in the same directory, which then replaces the original by rename (a crash leaves either
@@ -15,16 +17,70 @@ use super::{Status, eprint_diagnostic};
 /// Arguments of `rpl fmt`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The module file (`.rpl` or `.v2`)
-    pub file: PathBuf,
-    /// Do not write: exit 1 and show the differences if the file is not formatted
+    /// Module files (`.rpl` or `.v2`), or directories: every module file under them
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// Do not write: exit 1 and show the differences if a file is not formatted
     #[arg(long)]
     pub check: bool,
 }
 
-/// Runs `rpl fmt`.
+/// Runs `rpl fmt`: every file, whatever happens to the others; the exit status is the worst
+/// (2 for a file that cannot be read or has syntax errors, then 1 for one not formatted under
+/// `--check`).
 pub fn run(args: Args) -> Status {
-    let path = &args.file;
+    let mut files = Vec::new();
+    for path in &args.paths {
+        if path.is_dir() {
+            let mut found = Vec::new();
+            if let Err(err) = module_files(path, &mut found) {
+                eprintln!("rpl fmt: cannot read {}: {err}", path.display());
+                return Status::BadInput;
+            }
+            if found.is_empty() {
+                eprintln!("rpl fmt: no .rpl or .v2 file under {}", path.display());
+                return Status::BadInput;
+            }
+            found.sort();
+            files.extend(found);
+        } else {
+            files.push(path.clone());
+        }
+    }
+    let mut worst = Status::Success;
+    for file in &files {
+        worst = match (worst, format_file(file, args.check)) {
+            (Status::BadInput, _) | (_, Status::BadInput) => Status::BadInput,
+            (Status::Failed, _) | (_, Status::Failed) => Status::Failed,
+            _ => Status::Success,
+        };
+    }
+    worst
+}
+
+/// The `.rpl` and `.v2` files under `dir`, recursively, skipping hidden directories and
+/// `target`.
+fn module_files(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for entry in fs::read_dir(dir)? {
+        let path = entry?.path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        if path.is_dir() {
+            if !(name.starts_with('.') || name == "target") {
+                module_files(&path, found)?;
+            }
+        } else if path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e == "rpl" || e == "v2")
+        {
+            found.push(path);
+        }
+    }
+    Ok(())
+}
+
+/// Formats (or, with `check`, checks) one file.
+fn format_file(path: &Path, check: bool) -> Status {
     let display = path.display().to_string();
     let source = match fs::read_to_string(path) {
         Ok(source) => source,
@@ -50,7 +106,7 @@ pub fn run(args: Args) -> Status {
     if formatted == source {
         return Status::Success;
     }
-    if args.check {
+    if check {
         print!("{}", unified_diff(&display, &source, &formatted));
         return Status::Failed;
     }

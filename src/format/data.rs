@@ -2,10 +2,14 @@
 //!
 //! Names form a column: a name without prefix is written after one space, so that the `$` and
 //! `#` prefixes stand in the first column and all names line up (the V+ `STORE` layout). Values
-//! start in the column after the longest name plus two spaces. A transformation's 12 numbers
-//! are written as two lines of six (V+ order: the rotation column by column, then x y z), the
-//! second line indented to the value column. Numbers are right-aligned in columns shared by all
-//! the rows of a section (the widths depend on the values only, so the layout is stable).
+//! start in the column after the longest name plus two spaces. An entry is one line: a
+//! transformation's 12 numbers (V+ order: the rotation column by column, then x y z) in four
+//! groups of three, three spaces between groups. (A transformation written over two lines with
+//! a comment on each keeps two lines, six numbers each, so that each comment stays on its
+//! line; a single comment goes to the end of the one line.) Numbers are right-aligned in columns shared by
+//! the entries of the same kind in a section (transformations, precision points, reals), so the
+//! widths depend on the values only and the layout is stable. Trailing comments line up as
+//! everywhere (`super::align_trailing_comments`).
 
 use super::Printer;
 use super::expr::{number, string_literal};
@@ -14,23 +18,40 @@ use crate::ast::{Comment, DataEntry, DataKind, DataSection, DataValue, Sigil};
 /// Spaces between the name column and the value column.
 const GAP: usize = 2;
 
-impl Printer<'_> {
+/// Spaces between the groups of three numbers of a transformation (its x, y, z axes and its
+/// position).
+const GROUP_GAP: &str = "   ";
+
+/// Which column set an entry's numbers share.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Transformation,
+    PrecisionPoint,
+    Real,
+}
+
+fn kind_of(entry: &DataEntry) -> Option<Kind> {
+    match entry.value {
+        DataValue::Transformation(_) => Some(Kind::Transformation),
+        DataValue::PrecisionPoint(_) => Some(Kind::PrecisionPoint),
+        DataValue::Real(_) => Some(Kind::Real),
+        DataValue::String(_) | DataValue::Error => None,
+    }
+}
+
+impl<'s> Printer<'s> {
     pub(super) fn data_section(&mut self, section: &DataSection) {
-        self.out.push_str(match section.kind {
+        let header = match section.kind {
             DataKind::Locations => ".LOCATIONS",
             DataKind::Reals => ".REALS",
             DataKind::Doubles => ".DOUBLES",
             DataKind::Strings => ".STRINGS",
-        });
+        };
         // A comment on the header line stays there.
         let mut comments = section.comments.iter().peekable();
-        if let Some(comment) =
-            comments.next_if(|c| self.same_line(c.span.start, section.header_span.start))
-        {
-            self.out.push(' ');
-            self.out.push_str(&comment.text);
-        }
-        self.out.push('\n');
+        let header_comment =
+            comments.next_if(|c| self.same_line(c.span.start, section.header_span.start));
+        self.directive_line(header, header_comment.map(|c| c.text.as_str()));
         let width = section
             .entries
             .iter()
@@ -38,12 +59,21 @@ impl Printer<'_> {
             .max()
             .unwrap_or(0)
             + GAP;
-        let mut columns: Vec<usize> = Vec::new();
-        for row in section.entries.iter().flat_map(number_rows) {
-            for (index, text) in row.iter().enumerate() {
-                match columns.get_mut(index) {
-                    Some(column) => *column = (*column).max(text.len()),
-                    None => columns.push(text.len()),
+        let mut columns: Vec<(Kind, Vec<usize>)> = Vec::new();
+        for entry in &section.entries {
+            let Some(kind) = kind_of(entry) else { continue };
+            let index = match columns.iter().position(|(k, _)| *k == kind) {
+                Some(index) => index,
+                None => {
+                    columns.push((kind, Vec::new()));
+                    columns.len() - 1
+                }
+            };
+            let widths = &mut columns[index].1;
+            for (index, text) in number_texts(entry).iter().enumerate() {
+                match widths.get_mut(index) {
+                    Some(width) => *width = (*width).max(text.len()),
+                    None => widths.push(text.len()),
                 }
             }
         }
@@ -62,9 +92,10 @@ impl Printer<'_> {
         self.end_line(section.end);
     }
 
-    /// Comments at the end of the source lines after the first line of a multi-line entry
-    /// (comment-only lines among them are section comments, printed on their own).
-    fn continuation_comments(&self, entry: &DataEntry, section_comments: &[usize]) -> Vec<&str> {
+    /// Comments at the end of the source lines after the first line of a multi-line entry,
+    /// except the entry's own (comment-only lines among them are section comments, printed on
+    /// their own).
+    fn continuation_comments(&self, entry: &DataEntry, section_comments: &[usize]) -> Vec<&'s str> {
         let mut comments = Vec::new();
         let mut offset = entry.span.start;
         while let Some(newline) = self
@@ -75,6 +106,7 @@ impl Printer<'_> {
             offset += newline + 1;
             if let Some((start, text)) = self.comment_on_line_of(offset)
                 && !section_comments.contains(&start)
+                && entry.comment.as_ref().is_none_or(|c| c.span.start != start)
             {
                 comments.push(text);
             }
@@ -91,52 +123,60 @@ impl Printer<'_> {
         &mut self,
         entry: &DataEntry,
         width: usize,
-        columns: &[usize],
+        columns: &[(Kind, Vec<usize>)],
         section_comment_starts: &[usize],
     ) {
         let name = entry_name(entry);
-        let mut lines: Vec<String> = match &entry.value {
-            DataValue::String(value) => vec![string_literal(value)],
-            // Only in modules with syntax errors, which are never formatted.
-            DataValue::Error => vec!["?".to_string()],
-            _ => number_rows(entry)
-                .into_iter()
-                .map(|row| {
-                    row.iter()
-                        .zip(columns)
-                        .map(|(text, &column)| format!("{text:>column$}"))
-                        .collect::<Vec<_>>()
-                        .join(" ")
-                })
-                .collect(),
+        let continuation = self.continuation_comments(entry, section_comment_starts);
+        let kind = kind_of(entry);
+        let widths = columns
+            .iter()
+            .find(|(k, _)| Some(*k) == kind)
+            .map_or(&[][..], |(_, widths)| widths.as_slice());
+        let numbers = number_texts(entry);
+        let row = |range: std::ops::Range<usize>| {
+            let mut text = String::new();
+            for index in range.clone() {
+                if index > range.start {
+                    let between_groups = kind == Some(Kind::Transformation) && index % 3 == 0;
+                    text.push_str(if between_groups { GROUP_GAP } else { " " });
+                }
+                let width = widths.get(index).copied().unwrap_or(0);
+                text.push_str(&format!("{:>width$}", numbers[index]));
+            }
+            text
         };
-        if let Some(comment) = &entry.comment {
-            lines[0] = format!("{} {}", lines[0], comment.text);
+        let first_comment = entry.comment.as_ref().map(|c| c.text.as_str());
+        if kind == Some(Kind::Transformation) && first_comment.is_some() && !continuation.is_empty()
+        {
+            // Two lines, so that the comments of the source's continuation lines keep theirs.
+            self.code_line(&format!("{name:<width$}{}", row(0..6)), first_comment);
+            let rest = continuation.join(" ");
+            self.code_line(&format!("{:<width$}{}", "", row(6..12)), Some(&rest));
+            return;
         }
-        // The tree keeps only the first line's comment; those of continuation lines come from
-        // the source and go to the end of the entry's last line.
-        let continuation: Vec<&str> = self
-            .continuation_comments(entry, section_comment_starts)
-            .into_iter()
-            .collect();
-        if !continuation.is_empty() {
-            let last = lines.len() - 1;
-            lines[last] = format!("{} {}", lines[last], continuation.join(" "));
-        }
-        for (index, values) in lines.iter().enumerate() {
-            let lead = if index == 0 { name.as_str() } else { "" };
-            self.out.push_str(&format!("{lead:<width$}{values}\n"));
-        }
+        let values = match &entry.value {
+            DataValue::String(value) => string_literal(value),
+            // Only in modules with syntax errors, which are never formatted.
+            DataValue::Error => "?".to_string(),
+            _ => row(0..numbers.len()),
+        };
+        // The tree keeps only the first line's comment; a continuation line's comment (of a
+        // precision point or a real written over lines) follows it.
+        let mut comments: Vec<&str> = first_comment.into_iter().collect();
+        comments.extend(continuation);
+        let comment = (!comments.is_empty()).then(|| comments.join(" "));
+        self.code_line(&format!("{name:<width$}{values}"), comment.as_deref());
     }
 }
 
-/// The numbers of an entry as printed, one vector per output line (none for a string).
-fn number_rows(entry: &DataEntry) -> Vec<Vec<String>> {
+/// The numbers of an entry as printed (none for a string).
+fn number_texts(entry: &DataEntry) -> Vec<String> {
     let texts = |values: &[f64]| values.iter().map(|value| number(*value)).collect();
     match &entry.value {
-        DataValue::Transformation(values) => vec![texts(&values[..6]), texts(&values[6..])],
-        DataValue::PrecisionPoint(values) => vec![texts(values)],
-        DataValue::Real(value) => vec![vec![number(*value)]],
+        DataValue::Transformation(values) => texts(values),
+        DataValue::PrecisionPoint(values) => texts(values),
+        DataValue::Real(value) => vec![number(*value)],
         DataValue::String(_) | DataValue::Error => Vec::new(),
     }
 }

@@ -39,14 +39,16 @@ impl Printer<'_> {
             None => " ".repeat(width),
         };
         line.push_str(text);
-        if let Some(comment) = comment {
-            if !text.is_empty() {
-                line.push(' ');
+        let comment = comment.map(|comment| comment.text.as_str());
+        match comment {
+            // A comment line keeps the indentation of its block; it is no trailing comment.
+            Some(comment) if line.trim().is_empty() => {
+                self.out.push_str(&line);
+                self.out.push_str(comment);
+                self.out.push('\n');
             }
-            line.push_str(&comment.text);
+            _ => self.code_line(&line, comment),
         }
-        self.out.push_str(line.trim_end());
-        self.out.push('\n');
     }
 
     fn clause(&mut self, depth: usize, clause: &ClauseLine, text: &str) {

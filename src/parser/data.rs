@@ -87,6 +87,11 @@ impl<'t, 'src: 't> ModuleAssembler<'_, 't, 'src> {
         let Some(entry) = pending.last_mut() else {
             return;
         };
+        // An entry's comment is its first line's, else the first of its continuation lines'
+        // (so that the formatter may put a wrapped entry on one line with that comment).
+        if entry.comment.is_none() {
+            entry.comment = line.comment.clone();
+        }
         let mut negative = false;
         for (token, span) in &tokens[index..] {
             match token {
