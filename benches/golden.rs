@@ -1,13 +1,15 @@
 //! Speed of `rpl test` and `rpl plot` on the longest example (tower: 5555 samples of 15
 //! columns): parsing a trace, comparing it with the golden one, the whole test (run + compare),
-//! and rendering its plot as SVG and PNG. Target: the whole `rpl test programs/` (five examples)
-//! under 1 s in release, so the CI runner stays a few seconds in debug.
+//! and rendering its plot as SVG and PNG. Target: the whole `rpl test programs/` (six examples)
+//! under 1 s in release, so the CI runner stays a few seconds in debug. `rpl test programs/`
+//! with one test per core against one test at a time (`--jobs 1`): target, on 2 cores, the
+//! parallel run in at most 0.6 times the sequential one's wall time.
 
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-use rpl::golden::{TestCase, TestConfig, Trace, compare_traces, run_test};
+use rpl::golden::{RunOptions, TestCase, TestConfig, Trace, compare_traces, run_test, run_tests};
 use rpl::plot::{Plot, PlotData};
 use rpl::robot::load_robot;
 
@@ -27,6 +29,22 @@ fn golden(c: &mut Criterion) {
     c.bench_function("rpl test tower (run + compare)", |b| {
         b.iter(|| run_test(&case, false))
     });
+    let suite = [dir.clone()];
+    for (name, jobs) in [
+        ("rpl test programs/, one test per core", None),
+        ("rpl test programs/, --jobs 1", Some(1)),
+    ] {
+        let options = RunOptions {
+            jobs,
+            ..RunOptions::default()
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let summary = run_tests(&suite, &options).unwrap();
+                assert_eq!(summary.failed(), 0);
+            })
+        });
+    }
     let robot = load_robot("puma560").unwrap();
     let plot = Plot::new(
         "tower",

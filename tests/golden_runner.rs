@@ -535,3 +535,105 @@ fn bless_on_a_directory_makes_the_first_golden_files_of_new_programs() {
     let again = stdout(&rpl(&["test", dir_arg, "--bless"]));
     assert!(!again.contains("(new test)"), "{again}");
 }
+
+/// The report lists the tests in path order with the same lines whatever the number of
+/// threads that ran them.
+#[test]
+fn the_report_does_not_depend_on_the_thread_count() {
+    // The four shortest examples (the order matters, not the length).
+    let only: Vec<String> = ["approach", "arc", "feeder", "io"]
+        .map(String::from)
+        .to_vec();
+    let report = |jobs: Option<usize>| {
+        let options = RunOptions {
+            jobs,
+            only: only.clone(),
+            ..RunOptions::default()
+        };
+        let summary = run_tests(&[programs_dir()], &options).unwrap();
+        assert_eq!(summary.failed(), 0);
+        summary
+            .results
+            .iter()
+            .map(|result| result.to_string())
+            .collect::<String>()
+    };
+    let sequential = report(Some(1));
+    assert_eq!(sequential.lines().count(), 4, "{sequential}");
+    assert_eq!(report(Some(3)), sequential, "three threads");
+    let lines: Vec<&str> = sequential.lines().collect();
+    let mut sorted = lines.clone();
+    sorted.sort();
+    assert_eq!(lines, sorted, "path order");
+}
+
+/// `--partition K/N` deals the tests round-robin in path order: the N shares are disjoint,
+/// hold every test once and differ in size by at most one. Bad values are bad usage.
+#[test]
+fn partitions_split_the_suite_into_disjoint_shares() {
+    // The four shortest examples.
+    let dir = programs_dir();
+    let mut suite = vec!["test", dir.to_str().unwrap()];
+    for name in ["approach", "arc", "feeder", "io"] {
+        suite.extend(["--only", name]);
+    }
+    let all = stdout(&rpl(&suite));
+    let names = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|line| line.starts_with("ok "))
+            .map(|line| line.split_whitespace().nth(1).unwrap().to_string())
+            .collect()
+    };
+    let everything = names(&all);
+    assert_eq!(everything.len(), 4);
+    // (Other counts at the library level: `Partition` in src/golden/runner.rs.)
+    for count in [3, 5] {
+        let mut seen = Vec::new();
+        let mut sizes = Vec::new();
+        for index in 1..=count {
+            let share = format!("{index}/{count}");
+            let mut args = suite.clone();
+            args.extend(["--partition", &share]);
+            let out = rpl(&args);
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{index}/{count}: {}",
+                stdout(&out)
+            );
+            let share = names(&stdout(&out));
+            // Round-robin: the share holds the tests at positions index-1, index-1+count, ...
+            let expected: Vec<String> = everything
+                .iter()
+                .skip(index - 1)
+                .step_by(count)
+                .cloned()
+                .collect();
+            assert_eq!(share, expected, "{index}/{count}");
+            sizes.push(share.len());
+            seen.extend(share);
+        }
+        seen.sort();
+        assert_eq!(seen, everything, "{count} shares hold every test once");
+        assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1);
+    }
+    // More shares than tests: an empty share passes, and says so.
+    let out = rpl(&[
+        "test",
+        programs_dir().to_str().unwrap(),
+        "--partition",
+        "7/7",
+        "--only",
+        "io",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        stdout(&out).contains("partition 7/7 holds none of the 1 tests"),
+        "{}",
+        stdout(&out)
+    );
+    for bad in ["0/3", "4/3", "1/0", "a/b", "3"] {
+        let out = rpl(&["test", programs_dir().to_str().unwrap(), "--partition", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+    }
+}

@@ -12,18 +12,7 @@ use crate::cell::resolve_program_cell;
 use crate::fsutil::write_atomic;
 use crate::interp::{EngineOptions, Finish, Host, RunOutcome, load};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
-use crate::sim::{
-    EventFile, ServoMode, SharedBuffer, SyncBuffer, TraceFile, TraceSink, TraceThread,
-};
-
-/// Whether the trace gets its worker thread: only with at least two CPUs for the process
-/// (`available_parallelism` counts the affinity mask and, on Linux, the cgroup's CPU quota).
-/// With one, the worker, which polls for rows between batches, would take time from the run
-/// loop on the only CPU: the single-threaded writer then writes the same bytes. An unknown
-/// count is taken as more than one.
-fn trace_worker_wanted(cpus: Option<std::num::NonZeroUsize>) -> bool {
-    cpus.is_none_or(|n| n.get() >= 2)
-}
+use crate::sim::{EventFile, ServoMode, SharedBuffer, TraceFile, TraceSink};
 
 /// Steps a run may take before it is stopped as runaway (`rpl::runtime::step_budget`).
 pub const STEP_BUDGET: u64 = 50_000_000;
@@ -148,19 +137,16 @@ pub fn run(args: Args) -> Status {
         eprint_diagnostic(&err);
         return Status::BadInput;
     }
-    // The trace is formatted on a worker thread when there is a second CPU for it (hence the
-    // Send buffer); the file is written atomically at the end.
-    let trace_buffer = SyncBuffer::default();
+    // The trace and the events are written into memory on the run's thread; the files are
+    // written atomically at the end.
+    let trace_buffer = SharedBuffer::default();
     let events_buffer = SharedBuffer::default();
     if args.trace.is_some() {
-        let servo_columns = servo == ServoMode::Pid;
         let out = trace_buffer.clone();
         fn boxed(sink: impl TraceSink + 'static) -> Box<dyn TraceSink> {
             Box::new(sink)
         }
-        let sink = if trace_worker_wanted(std::thread::available_parallelism().ok()) {
-            TraceThread::spawn(out, joints, servo_columns).map(boxed)
-        } else if servo_columns {
+        let sink = if servo == ServoMode::Pid {
             TraceFile::with_servo_columns(out, joints).map(boxed)
         } else {
             TraceFile::new(out, joints).map(boxed)
@@ -242,20 +228,4 @@ pub fn run(args: Args) -> Status {
 /// its end and the exit status still reports it, where `print!` would panic.
 fn say(text: std::fmt::Arguments) {
     let _ = std::io::stdout().lock().write_fmt(text);
-}
-
-#[cfg(test)]
-mod tests {
-    use std::num::NonZeroUsize;
-
-    use super::trace_worker_wanted;
-
-    /// The worker thread only where it has a CPU of its own.
-    #[test]
-    fn the_trace_worker_needs_a_second_cpu() {
-        assert!(!trace_worker_wanted(NonZeroUsize::new(1)));
-        assert!(trace_worker_wanted(NonZeroUsize::new(2)));
-        assert!(trace_worker_wanted(NonZeroUsize::new(64)));
-        assert!(trace_worker_wanted(None));
-    }
 }

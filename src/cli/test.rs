@@ -1,5 +1,7 @@
-//! `rpl test [PATH...] [--bless] [--only NAME]`: golden-file regression tests of programs' traces
-//! (see [`crate::golden`]). Prints a line per test and a final `N passed, M failed`.
+//! `rpl test [PATH...] [--bless] [--only NAME] [--partition K/N] [--jobs N]`: golden-file
+//! regression tests of programs' traces (see [`crate::golden`]), in parallel, one test per core.
+//! Prints a line per test, in path order whatever the thread count, and a final
+//! `N passed, M failed`.
 //! Exit status 0 when every test passed (or was blessed), 1 on any failure, 2 for a bad
 //! path, `--only` naming no test, or no test found at all.
 
@@ -7,7 +9,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use super::{Status, eprint_diagnostic};
-use crate::golden::{RunOptions, discover_new, run_tests};
+use crate::golden::{Partition, RunOptions, discover_new, run_tests};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -20,6 +22,13 @@ pub struct Args {
     /// Only the test of this name (a program file's stem); repeatable
     #[arg(long, value_name = "NAME")]
     pub only: Vec<String>,
+    /// Only the K-th of N shares of the tests (1 <= K <= N), dealt round-robin in path order,
+    /// to spread a suite over the machines of a CI matrix
+    #[arg(long, value_name = "K/N")]
+    pub partition: Option<Partition>,
+    /// Tests to run at once (default: one per core)
+    #[arg(long, short = 'j', value_name = "N")]
+    pub jobs: Option<usize>,
 }
 
 pub fn run(args: Args) -> Status {
@@ -31,6 +40,8 @@ pub fn run(args: Args) -> Status {
     let options = RunOptions {
         bless: args.bless,
         only: args.only,
+        jobs: args.jobs,
+        partition: args.partition,
     };
     let summary = match run_tests(&paths, &options) {
         Ok(summary) => summary,
@@ -39,6 +50,17 @@ pub fn run(args: Args) -> Status {
             return Status::BadInput;
         }
     };
+    if summary.results.is_empty()
+        && summary.discovered > 0
+        && let Some(partition) = options.partition
+    {
+        // A share of a small suite may be empty: nothing failed.
+        println!(
+            "0 passed, 0 failed (partition {partition} holds none of the {} tests)",
+            summary.discovered
+        );
+        return Status::Success;
+    }
     if summary.results.is_empty() {
         let searched: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
         let searched = searched.join(" ");

@@ -18,7 +18,7 @@ pub use compare::{
 };
 pub use discover::{TestCase, discover, discover_new};
 pub use runner::{
-    Outcome, Recording, RunOptions, Summary, TestResult, record, run_test, run_tests,
+    Outcome, Partition, Recording, RunOptions, Summary, TestResult, record, run_test, run_tests,
 };
 pub use sidecar::{DEFAULT_TOLERANCE, TestConfig};
 

@@ -3,6 +3,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
+
 use super::GoldenError;
 use super::compare::{Trace, compare_events, compare_traces};
 use super::discover::{TestCase, discover, discover_new};
@@ -23,6 +25,51 @@ pub struct RunOptions {
     pub bless: bool,
     /// Only the tests of these names (all when empty).
     pub only: Vec<String>,
+    /// Tests run at once (`None`: one per core). The report's order does not depend on it.
+    pub jobs: Option<usize>,
+    /// Only this share of the tests, for spreading a suite over machines.
+    pub partition: Option<Partition>,
+}
+
+/// `--partition K/N`: the K-th of N shares of the tests (1 ≤ K ≤ N). The tests, in their
+/// report order, are dealt round-robin: the i-th (from 0) belongs to share i mod N + 1, so
+/// the shares differ in size by at most one and together hold every test exactly once (the
+/// "count" partitioning of cargo-nextest).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Partition {
+    /// Which share, from 1.
+    pub index: usize,
+    /// How many shares.
+    pub count: usize,
+}
+
+impl Partition {
+    /// Whether the test at `position` (from 0, in report order) is in this share.
+    pub fn holds(&self, position: usize) -> bool {
+        position % self.count + 1 == self.index
+    }
+}
+
+impl std::str::FromStr for Partition {
+    type Err = String;
+
+    /// `K/N` with 1 ≤ K ≤ N.
+    fn from_str(text: &str) -> Result<Self, String> {
+        let bad = || format!("`{text}` is not K/N with 1 <= K <= N (for example 2/4)");
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let index: usize = k.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if index == 0 || count == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Partition { index, count })
+    }
+}
+
+impl fmt::Display for Partition {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
 }
 
 /// How one test ended.
@@ -49,6 +96,8 @@ pub struct Summary {
     pub results: Vec<TestResult>,
     /// Whether golden files were written rather than compared.
     pub blessed: bool,
+    /// Tests found, before `--partition` took its share.
+    pub discovered: usize,
 }
 
 impl Summary {
@@ -320,15 +369,74 @@ pub fn run_tests(paths: &[PathBuf], options: &RunOptions) -> Result<Summary, Gol
             });
         }
     }
-    let results = cases
-        .into_iter()
-        .map(|case| {
-            let outcome = run_test(&case, options.bless);
-            TestResult { case, outcome }
-        })
-        .collect();
+    let discovered = cases.len();
+    if let Some(partition) = options.partition {
+        cases = cases
+            .into_iter()
+            .enumerate()
+            .filter(|(position, _)| partition.holds(*position))
+            .map(|(_, case)| case)
+            .collect();
+    }
+    // One test per task: rayon's indexed collect keeps the discovery order, whichever thread
+    // finishes first. Each test's engine lives and dies on the thread that runs it.
+    let run_all = || -> Vec<TestResult> {
+        cases
+            .par_iter()
+            .map(|case| TestResult {
+                outcome: run_test(case, options.bless),
+                case: case.clone(),
+            })
+            .collect()
+    };
+    let pool = options.jobs.map(|jobs| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.max(1))
+            .build()
+    });
+    let results = match pool {
+        Some(Ok(pool)) => pool.install(run_all),
+        // No pool of that size could be made: the shared one (one thread per core).
+        Some(Err(_)) | None => run_all(),
+    };
     Ok(Summary {
         results,
         blessed: options.bless,
+        discovered,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Partition;
+
+    #[test]
+    fn partitions_parse_and_deal_round_robin() {
+        assert_eq!(
+            "2/4".parse::<Partition>(),
+            Ok(Partition { index: 2, count: 4 })
+        );
+        for bad in ["0/3", "4/3", "1/0", "a/b", "3", "1/2/3", "-1/2"] {
+            assert!(bad.parse::<Partition>().is_err(), "{bad}");
+        }
+        // Every test in exactly one share, shares differing by at most one.
+        for tests in 0..20 {
+            for count in 1..=8 {
+                let sizes: Vec<usize> = (1..=count)
+                    .map(|index| {
+                        let share = Partition { index, count };
+                        (0..tests).filter(|&p| share.holds(p)).count()
+                    })
+                    .collect();
+                assert_eq!(sizes.iter().sum::<usize>(), tests);
+                assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1);
+                for position in 0..tests {
+                    let owners = (1..=count)
+                        .filter(|&index| Partition { index, count }.holds(position))
+                        .count();
+                    assert_eq!(owners, 1);
+                }
+            }
+        }
+    }
 }

@@ -55,21 +55,6 @@ pub enum OutputError {
         /// The value.
         value: f64,
     },
-
-    /// The thread that writes the output stopped (it panicked) before the run ended.
-    #[error("the {what} writer thread stopped: {message}")]
-    #[diagnostic(
-        code(rpl::sim::writer_thread),
-        help(
-            "this is a bug in the simulation or in the output writer; please report it with the program"
-        )
-    )]
-    WriterThread {
-        /// "trace".
-        what: &'static str,
-        /// What became of the thread (the panic's message).
-        message: String,
-    },
 }
 
 /// `x` with exactly 6 decimals, never `-0.000000`: a value that rounds to zero prints
@@ -210,14 +195,12 @@ pub mod servo;
 pub mod signals;
 pub mod sink;
 mod timescale;
-mod trace_thread;
 
 pub use controller::{Controller, ControllerOptions, MotionError, MotionSettings};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};
 pub use signals::{SignalKind, Signals, signal_kind};
-pub use sink::{EventFile, EventSink, NullSink, SharedBuffer, SyncBuffer, TraceFile, TraceSink};
-pub use trace_thread::{BATCH_ROWS, TraceThread};
+pub use sink::{EventFile, EventSink, NullSink, SharedBuffer, TraceFile, TraceSink};
 
 #[cfg(test)]
 mod fixed6_tests {

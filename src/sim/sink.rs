@@ -139,32 +139,3 @@ impl Write for SharedBuffer {
         Ok(())
     }
 }
-
-/// A byte buffer shared between a sink on another thread (which writes) and its owner (who
-/// reads it after the run): [`SharedBuffer`] for a [`TraceThread`](crate::sim::TraceThread).
-#[derive(Debug, Clone, Default)]
-pub struct SyncBuffer(pub std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
-
-impl SyncBuffer {
-    /// The bytes written so far.
-    pub fn bytes(&self) -> Vec<u8> {
-        self.lock().clone()
-    }
-
-    /// A writer that panicked while holding the lock left whole `write` calls behind (a write
-    /// appends in one step), so the bytes are still usable.
-    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<u8>> {
-        self.0.lock().unwrap_or_else(|e| e.into_inner())
-    }
-}
-
-impl Write for SyncBuffer {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.lock().extend_from_slice(buf);
-        Ok(buf.len())
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
-    }
-}
