@@ -79,20 +79,27 @@ fn join(a: State, b: &State) -> State {
 }
 
 pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
-    let mut assigned_anywhere: HashSet<String> = context
+    // Names are borrowed from the tree (only the few a V+ statement's text mentions, and the
+    // external globals, are owned): the sets cost no copy per statement.
+    let externals: Vec<String> = context
         .external
         .globals
         .iter()
         .map(|name| name.to_ascii_lowercase())
         .collect();
+    let writes: Vec<HashSet<Cow<'_, str>>> = context
+        .programs
+        .iter()
+        .map(|p| writes_in(&p.body))
+        .collect();
+    let mut assigned_anywhere: HashSet<&str> = externals.iter().map(String::as_str).collect();
     for item in &context.module.items {
         if let Item::Data(section) = item {
-            assigned_anywhere.extend(section.entries.iter().map(|e| e.name.key.clone()));
+            assigned_anywhere.extend(section.entries.iter().map(|e| e.name.key.as_str()));
         }
     }
-    let writes: Vec<HashSet<String>> = context.programs.iter().map(|p| program_writes(p)).collect();
     for (program, writes) in context.programs.iter().zip(&writes) {
-        assigned_anywhere.extend(writes.iter().cloned());
+        assigned_anywhere.extend(writes.iter().map(|name| name.as_ref()));
         walk_stmts(&program.body, &mut |stmt| {
             if let StmtKind::Declare {
                 class: DeclClass::Global,
@@ -100,7 +107,7 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
                 ..
             } = &stmt.kind
             {
-                assigned_anywhere.extend(names.iter().map(|d| d.name.key.clone()));
+                assigned_anywhere.extend(names.iter().map(|d| d.name.key.as_str()));
             }
         });
     }
@@ -112,16 +119,18 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
 /// Every name some statement of `program` may assign.
 pub(super) fn program_writes(program: &Program) -> HashSet<String> {
     writes_in(&program.body)
+        .into_iter()
+        .map(Cow::into_owned)
+        .collect()
 }
 
 /// Every name some statement of `stmts` (blocks included) may assign.
-fn writes_in(stmts: &[Stmt]) -> HashSet<String> {
+fn writes_in(stmts: &[Stmt]) -> HashSet<Cow<'_, str>> {
     let mut writes = HashSet::new();
     walk_stmts(stmts, &mut |stmt| {
-        let effects = effects(&stmt.kind);
-        writes.extend(effects.writes.into_iter().map(Cow::into_owned));
+        writes.extend(effects(&stmt.kind).writes);
         if let StmtKind::For { variable, .. } = &stmt.kind {
-            writes.extend(variable.name().map(|name| name.key.clone()));
+            writes.extend(variable.name().map(|name| Cow::from(name.key.as_str())));
         }
     });
     writes
@@ -129,8 +138,8 @@ fn writes_in(stmts: &[Stmt]) -> HashSet<String> {
 
 fn check_program(
     program: &Program,
-    own_writes: &HashSet<String>,
-    assigned_anywhere: &HashSet<String>,
+    own_writes: &HashSet<Cow<'_, str>>,
+    assigned_anywhere: &HashSet<&str>,
     out: &mut Vec<CheckDiagnostic>,
 ) {
     let params: HashSet<String> = program.params.iter().map(|p| p.name.key.clone()).collect();
@@ -172,6 +181,7 @@ fn check_program(
         changed: false,
         reported: HashSet::new(),
         out: Vec::new(),
+        reads: Vec::new(),
     };
     // Grow the label states to a fixpoint (each pass only adds names). A pass that changes no
     // label state read every label in its final state, so its reports are the answer: code
@@ -198,6 +208,8 @@ struct Flow<'a> {
     changed: bool,
     reported: HashSet<String>,
     out: Vec<CheckDiagnostic>,
+    /// The names one expression reads (kept between reads, so they cost no allocation).
+    reads: Vec<&'a Name>,
 }
 
 /// What a read of a name needs to be checked against.
@@ -263,9 +275,10 @@ impl<'a> Flow<'a> {
 
     fn read(&mut self, expr: &'a Expr, state: &State) {
         let Some(assigned) = state else { return };
-        let mut reads = Vec::new();
+        let mut reads = std::mem::take(&mut self.reads);
+        reads.clear();
         collect_reads(expr, &mut reads);
-        for name in reads {
+        for &name in &reads {
             let (unassigned, report) = match self.class(&name.key) {
                 Class::Tracked(index) => (!assigned.contains(index), !assigned.contains(index)),
                 Class::Unassignable => (false, true),
@@ -292,6 +305,7 @@ impl<'a> Flow<'a> {
                 });
             }
         }
+        self.reads = reads;
     }
 
     /// The state at the head of a loop entered with `entry`: what may be assigned on entry,
@@ -301,8 +315,13 @@ impl<'a> Flow<'a> {
     fn loop_head(&self, entry: State, body: &[Stmt]) -> State {
         let mut head = entry;
         head.as_ref()?;
-        let writes = writes_in(body);
-        self.assign(&mut head, writes.iter().map(String::as_str));
+        walk_stmts(body, &mut |stmt| {
+            let effects = effects(&stmt.kind);
+            self.assign(&mut head, effects.writes.iter().map(|name| name.as_ref()));
+            if let StmtKind::For { variable, .. } = &stmt.kind {
+                self.assign(&mut head, variable.name().map(|name| name.key.as_str()));
+            }
+        });
         let mut head = head?;
         for label in stmt_labels(body) {
             if let Some(jumped) = self.label_in.get(&label.value) {

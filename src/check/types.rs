@@ -49,13 +49,17 @@ fn note(env: &mut Env, name: &Name, ty: Ty) {
     if name.sigil != Sigil::None {
         return;
     }
-    env.entry(name.key.clone())
-        .and_modify(|known| {
+    // Looked up before inserting, so that a name already noted costs no key copy.
+    match env.get_mut(&name.key) {
+        Some(known) => {
             if *known != Some(ty) {
                 *known = None;
             }
-        })
-        .or_insert(Some(ty));
+        }
+        None => {
+            env.insert(name.key.clone(), Some(ty));
+        }
+    }
 }
 
 pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
