@@ -123,6 +123,22 @@ fn static_check_benches(c: &mut Criterion) {
         let found = rpl::check::check_module(&broken.module);
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!(found[0].code(), "rpl::check::read_before_assignment");
+        // On a shared machine the wall time includes waiting for a core: the CPU time of this
+        // thread per check is printed too (Linux only).
+        let runs = 20;
+        let cpu_before = thread_cpu_s();
+        let started = std::time::Instant::now();
+        for _ in 0..runs {
+            black_box(rpl::check::check_module(black_box(&parse.module)));
+        }
+        let wall = started.elapsed().as_secs_f64() / f64::from(runs);
+        if let (Some(before), Some(after)) = (cpu_before, thread_cpu_s()) {
+            eprintln!(
+                "static checks, {lines} lines, {variables} variables: {:.1} ms CPU, {:.1} ms wall per check (mean of {runs})",
+                (after - before) / f64::from(runs) * 1e3,
+                wall * 1e3
+            );
+        }
         group.bench_function(format!("{lines}_lines_{variables}_variables"), |b| {
             b.iter(|| rpl::check::check_module(black_box(&parse.module)))
         });
@@ -195,6 +211,13 @@ fn benches(c: &mut Criterion) {
         b.iter(|| rpl::lexer::lex(black_box(&module)))
     });
     group.finish();
+}
+
+/// CPU time of the calling thread so far, s (its schedstat, ns). Linux only; `None` elsewhere.
+fn thread_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 / 1e9)
 }
 
 criterion_group!(parse_benches, benches, static_check_benches);
