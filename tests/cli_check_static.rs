@@ -1,5 +1,5 @@
-//! `rpl check` runs the static checks, with the programs and globals of every file on the
-//! command line known to the others; `rpl check --syntax-only` runs the parser alone.
+//! `rpl check --no-run` runs the static checks (no dry run), with the programs and globals of every
+//! file on the command line known to the others.
 
 use std::process::Command;
 
@@ -19,7 +19,13 @@ fn static_check_errors_fail_the_check_with_their_codes() {
     let main = dir.join("main.rpl");
     std::fs::write(&main, MAIN).unwrap();
     let output = Command::new(env!("CARGO_BIN_EXE_rpl"))
-        .args(["check", "--format", "json", main.to_str().unwrap()])
+        .args([
+            "check",
+            "--no-run",
+            "--format",
+            "json",
+            main.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert_eq!(output.status.code(), Some(1), "{output:?}");
@@ -50,7 +56,12 @@ fn files_checked_together_know_each_other() {
     std::fs::write(&main, MAIN).unwrap();
     std::fs::write(&helper, HELPER).unwrap();
     let output = Command::new(env!("CARGO_BIN_EXE_rpl"))
-        .args(["check", main.to_str().unwrap(), helper.to_str().unwrap()])
+        .args([
+            "check",
+            "--no-run",
+            main.to_str().unwrap(),
+            helper.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert_eq!(output.status.code(), Some(0), "{output:?}");
@@ -74,7 +85,7 @@ fn syntax_only_runs_the_parser_alone() {
     let parser_only = rpl(&["check", "--syntax-only", main.to_str().unwrap()]);
     assert_eq!(parser_only.status.code(), Some(0), "{parser_only:?}");
     assert!(parser_only.stderr.is_empty(), "{parser_only:?}");
-    assert!(String::from_utf8_lossy(&parser_only.stdout).ends_with("main.rpl: ok\n"));
+    assert!(String::from_utf8_lossy(&parser_only.stdout).contains("main.rpl: ok\n"));
     // A syntax error still fails it.
     std::fs::write(&main, ".PROGRAM main()\n    x = \n.END\n").unwrap();
     assert_eq!(
@@ -85,7 +96,7 @@ fn syntax_only_runs_the_parser_alone() {
     );
     let help = String::from_utf8_lossy(&rpl(&["check", "--help"]).stdout).into_owned();
     assert!(
-        help.contains("Run the parser alone (lexing, parsing, block structure): no static checks"),
+        help.contains("The parser alone: syntax diagnostics, no static checks, no dry run"),
         "{help}"
     );
 }
@@ -108,7 +119,7 @@ fn human_output_caps_the_rendered_static_diagnostics() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(stderr.matches("rpl::check::undefined_program").count(), 100);
     assert!(
-        stderr.contains("... and 50 more static-check diagnostics"),
+        stderr.contains("... and 50 more diagnostics in"),
         "{stderr}"
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("150 errors"));

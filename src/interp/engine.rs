@@ -200,6 +200,8 @@ pub struct Engine {
     immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
+    /// Dry-run mode (`interp::dry_run`): `None` in a normal run.
+    pub(crate) dry_run: Option<Box<crate::interp::dry_run::DryRunState>>,
 }
 
 impl Engine {
@@ -255,6 +257,7 @@ impl Engine {
             failed_frames: Vec::new(),
             immediate_base: None,
             type_pending: String::new(),
+            dry_run: None,
         }
     }
 
@@ -488,19 +491,25 @@ impl Engine {
             Some(wait) => self.continue_wait(wait, instr, &program),
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
+                    // One period of the motion the statement waits for; a collision in it is
+                    // taken below, at once, not when the motion has ended.
                     self.tick(instr.line);
-                    // A collision in this period fails the motion now, where the arm is,
-                    // not when the statement waiting for it gets to run.
-                    if let Some(err) = self.motion_fault() {
-                        return self.handle_error(err, instr);
-                    }
-                    return self.after_waiting_period(instr);
+                    Ok(Flow::Stay)
+                } else {
+                    self.execute(instr, &program, host)
                 }
-                self.execute(instr, &program, host)
             }
         };
-        let result = match self.motion_fault() {
-            Some(err) => Err(err),
+        let result = match self.controller.take_collision() {
+            Some(hit) => self.collision_found(hit, result),
+            None => result,
+        };
+        // A servo that did not settle fails the program at its motion, like a collision.
+        let result = match self.controller.take_servo_fault() {
+            Some(fault) => Err(RuntimeError::new(
+                RuntimeErrorKind::Servo(fault),
+                self.motion_span,
+            )),
             None => result,
         };
         let outcome = match result {
@@ -755,24 +764,6 @@ impl Engine {
 
     /// After a control period in which the statement `instr` waits: reactions are tested every
     /// period, so a REACT or REACTI can interrupt the wait.
-    /// A collision, or a servo that did not settle, since the last look: the error of the
-    /// motion in progress (at its statement's span).
-    fn motion_fault(&mut self) -> Option<RuntimeError> {
-        if let Some(hit) = self.controller.take_collision() {
-            return Some(RuntimeError::new(
-                RuntimeErrorKind::Collision {
-                    object: hit.object,
-                    cell: self.controller.cell().origin.clone(),
-                    depth: hit.depth,
-                },
-                self.motion_span,
-            ));
-        }
-        self.controller
-            .take_servo_fault()
-            .map(|fault| RuntimeError::new(RuntimeErrorKind::Servo(fault), self.motion_span))
-    }
-
     fn after_waiting_period(&mut self, instr: &Instr) -> StepOutcome {
         match self.check_reactions(true) {
             Ok(true) => StepOutcome::Ran { line: instr.line },
@@ -790,7 +781,7 @@ impl Engine {
     }
 
     /// Adds the place to an error.
-    fn locate(&self, err: RuntimeError) -> RuntimeError {
+    pub(crate) fn locate(&self, err: RuntimeError) -> RuntimeError {
         let program = self
             .frames
             .last()
