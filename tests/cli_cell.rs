@@ -111,6 +111,60 @@ fn a_new_program_runs_in_the_empty_cell_and_a_collision_names_the_cell_file() {
     );
 }
 
+/// `rpl check` takes the cell by the same rule as `rpl run`: the new program is clean in the
+/// empty cell; beside a cell file with block D its dry run finds the collision, and both the
+/// finding and the summary name that file.
+#[test]
+fn check_takes_the_sibling_cell_and_its_collision_names_the_cell_file() {
+    let dir = scratch_dir("check-cell");
+    let mine = dir.join("mine.rpl");
+    std::fs::write(
+        &mine,
+        ".PROGRAM mine()\n    MOVE TRANS(550, 0, 300, 0, 180, 0)\n.END\n",
+    )
+    .unwrap();
+    let out = rpl(&["check", mine.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("dry run in cell empty (the default)"),
+        "{}",
+        stdout(&out)
+    );
+
+    let cell_file = dir.join("mine.cell.toml");
+    std::fs::copy(program("tower.cell.toml"), &cell_file).unwrap();
+    let out = rpl(&["check", mine.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    assert!(
+        stderr(&out).contains("rpl::dryrun::collision"),
+        "{}",
+        stderr(&out)
+    );
+    // The message itself (unwrapped, in JSON) names the cell file.
+    let json = rpl(&["check", "--format", "json", mine.to_str().unwrap()]);
+    let document: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let messages: Vec<&str> = document["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["code"] == "rpl::dryrun::collision")
+        .map(|d| d["message"].as_str().unwrap())
+        .collect();
+    assert!(
+        messages.len() == 1
+            && messages[0].contains(&format!("hits D (cell {})", cell_file.display())),
+        "the finding names the cell file: {messages:?}"
+    );
+    assert!(
+        stdout(&out).contains(&format!(
+            "dry run in cell {} (the program's cell file)",
+            cell_file.display()
+        )),
+        "{}",
+        stdout(&out)
+    );
+}
+
 #[test]
 fn scripted_inputs_of_a_cell_file_reach_the_program() {
     let cell = program("feeder.cell.toml");

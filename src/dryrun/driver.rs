@@ -366,9 +366,15 @@ impl Driver {
                 }
                 let mut problem = self.runtime_problem(&error, t);
                 problem.code = "rpl::dryrun::collision".into();
-                if let RuntimeErrorKind::Collision { object, depth, .. } = &*error.kind {
+                if let RuntimeErrorKind::Collision {
+                    object,
+                    depth,
+                    cell,
+                } = &*error.kind
+                {
+                    // The cell is named so that an object the user never placed can be found.
                     problem.message = format!(
-                        "the gripper hits {object} at t = {t:.3} s ({depth:.1} mm deep as it is detected; the dry run lets the motion go on)"
+                        "the gripper hits {object} (cell {cell}) at t = {t:.3} s ({depth:.1} mm deep as it is detected; the dry run lets the motion go on)"
                     );
                 }
                 self.report.problems.push(problem);
@@ -478,8 +484,11 @@ impl Driver {
                 },
                 severity: Severity::Error,
                 message: format!(
-                    "{who} hits {} at t = {:.3} s, {:.1} mm deep",
-                    episode.object, episode.t, episode.depth
+                    "{who} hits {} (cell {}) at t = {:.3} s, {:.1} mm deep",
+                    episode.object,
+                    engine.controller().cell().origin,
+                    episode.t,
+                    episode.depth
                 ),
                 help: Some(
                     "move the location or add a via point so that the arm passes clear of it; link radii are the robot file's `radius`"
