@@ -27,10 +27,9 @@
 //! what its body assigns (one walk of the body per enclosing loop: at most 64 levels).
 
 use std::borrow::Cow;
-use std::collections::{HashMap, HashSet};
 
 use super::names::{label_target, stmt_labels};
-use super::{CheckDiagnostic, Context, walk_stmts};
+use super::{CheckDiagnostic, Context, HashMap, HashSet, walk_stmts};
 use crate::ast::*;
 use crate::parser::Builtin;
 
@@ -126,7 +125,7 @@ pub(super) fn program_writes(program: &Program) -> HashSet<String> {
 
 /// Every name some statement of `stmts` (blocks included) may assign.
 fn writes_in(stmts: &[Stmt]) -> HashSet<Cow<'_, str>> {
-    let mut writes = HashSet::new();
+    let mut writes = HashSet::default();
     walk_stmts(stmts, &mut |stmt| {
         writes.extend(effects(&stmt.kind).writes);
         if let StmtKind::For { variable, .. } = &stmt.kind {
@@ -143,8 +142,8 @@ fn check_program(
     out: &mut Vec<CheckDiagnostic>,
 ) {
     let params: HashSet<String> = program.params.iter().map(|p| p.name.key.clone()).collect();
-    let mut auto = HashSet::new();
-    let mut local = HashSet::new();
+    let mut auto = HashSet::default();
+    let mut local = HashSet::default();
     walk_stmts(&program.body, &mut |stmt| {
         if let StmtKind::Declare { class, names, .. } = &stmt.kind {
             let set = match class {
@@ -176,10 +175,10 @@ fn check_program(
     let mut flow = Flow {
         tracked: &tracked,
         unassignable: &unassignable,
-        classes: HashMap::new(),
-        label_in: HashMap::new(),
+        classes: HashMap::default(),
+        label_in: HashMap::default(),
         changed: false,
-        reported: HashSet::new(),
+        reported: HashSet::default(),
         out: Vec::new(),
         reads: Vec::new(),
     };

@@ -15,9 +15,12 @@ mod flow;
 mod names;
 mod types;
 
-use std::collections::HashMap;
-
 pub use error::CheckDiagnostic;
+
+/// The checks' maps and sets, keyed by names: foldhash (a per-process random seed, as std's) in
+/// place of SipHash, since a read or a write of a name costs a lookup or two.
+type HashMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::RandomState>;
+type HashSet<K> = std::collections::HashSet<K, foldhash::fast::RandomState>;
 
 use crate::ast::{DeclClass, Item, Module, Program, Sigil, Span, Stmt, StmtKind};
 
@@ -152,7 +155,7 @@ impl<'m> Context<'m> {
                 _ => None,
             })
             .collect();
-        let mut callees = HashMap::new();
+        let mut callees = HashMap::default();
         for program in &programs {
             callees.entry(program.name.key.clone()).or_insert(Callee {
                 signature: ProgramSignature::of(program),

@@ -1,8 +1,6 @@
 //! Names: duplicate programs, calls of undefined programs, argument counts, step labels.
 
-use std::collections::HashMap;
-
-use super::{CheckDiagnostic, Context, walk_stmts};
+use super::{CheckDiagnostic, Context, HashMap, walk_stmts};
 use crate::ast::{ClauseLine, LabelRef, Name, Program, Span, StepLabel, Stmt, StmtKind};
 
 pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
@@ -14,7 +12,7 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
 }
 
 fn duplicate_programs(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
-    let mut first: HashMap<&str, Span> = HashMap::new();
+    let mut first: HashMap<&str, Span> = HashMap::default();
     for program in &context.programs {
         match first.get(program.name.key.as_str()) {
             Some(first) => out.push(CheckDiagnostic::DuplicateProgram {
@@ -75,7 +73,7 @@ pub(super) fn label_target(stmt: &Stmt) -> Option<LabelRef> {
 
 fn labels(program: &Program, out: &mut Vec<CheckDiagnostic>) {
     let labels = program_labels(program);
-    let mut first: HashMap<u32, Span> = HashMap::new();
+    let mut first: HashMap<u32, Span> = HashMap::default();
     for label in &labels {
         match first.get(&label.value) {
             Some(first) => out.push(CheckDiagnostic::DuplicateLabel {

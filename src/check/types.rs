@@ -4,9 +4,7 @@
 //! with no such evidence, or with conflicting evidence, has no static type and is never
 //! reported: only certain mismatches are.
 
-use std::collections::HashMap;
-
-use super::{CheckDiagnostic, Context, ParamSignature, walk_stmts};
+use super::{CheckDiagnostic, Context, HashMap, ParamSignature, walk_stmts};
 use crate::ast::*;
 use crate::parser::Builtin;
 
@@ -73,7 +71,7 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
 
 /// The types of the data sections' plain names.
 fn data_types(module: &Module) -> Env {
-    let mut globals = Env::new();
+    let mut globals = Env::default();
     for item in &module.items {
         if let Item::Data(section) = item {
             let ty = match section.kind {
@@ -554,7 +552,7 @@ mod tests {
 
     #[test]
     fn types_come_from_literals_prefixes_builtins_and_declarations() {
-        let mut env = Env::new();
+        let mut env = Env::default();
         let name = |text: &str| Name::new(text, Span::default());
         note(&mut env, &name("spot"), Ty::Trans);
         note(&mut env, &name("both"), Ty::Real);
