@@ -60,7 +60,7 @@ fn diagnostics_on_open_and_change_know_the_workspace() {
     assert_eq!(client.diagnostics(&main), Vec::<Value>::new());
 
     let scratch = uri(&fixtures().join("scratch.rpl"));
-    let text = ".PROGRAM s()\n    MOVE\n    ATTACH (5)\n.END\n";
+    let text = ".PROGRAM s()\n    MOVE\n    FSET (5) \"x\"\n.END\n";
     client.open(&scratch, text);
     let diagnostics = client.diagnostics(&scratch);
     // Line 1: MOVE without its operand (error 1); line 2: a V+ statement RPL does not run

@@ -165,7 +165,7 @@ fn name_type(name: &Name, env: &Env) -> Option<Ty> {
 /// The static type of an expression, when certain.
 pub(super) fn type_of(expr: &Expr, env: &Env) -> Option<Ty> {
     match &expr.kind {
-        ExprKind::Number(_) | ExprKind::Constant(_) => Some(Ty::Real),
+        ExprKind::Number(_) | ExprKind::Radix { .. } | ExprKind::Constant(_) => Some(Ty::Real),
         ExprKind::String(_) => Some(Ty::Str),
         ExprKind::Variable(name) | ExprKind::Element { array: name, .. } => name_type(name, env),
         ExprKind::WholeArray(_) | ExprKind::Error | ExprKind::Format(_) => None,
@@ -190,7 +190,9 @@ fn result_type(builtin: Builtin) -> Option<Ty> {
     Some(match builtin {
         Here | Trans | Rpy | Rx | Ry | Rz | Null | Shift | Inverse | Frame => Ty::Trans,
         PPoint => Ty::PPoint,
-        Encode | Chr | Mid => Ty::Str,
+        Encode | Chr | Mid | IntBStr | LngBStr | FltBStr | DblBStr | ErrorText | Time | Decode => {
+            Ty::Str
+        }
         _ => Ty::Real,
     })
 }
@@ -205,8 +207,10 @@ fn argument_want(builtin: Builtin, index: usize) -> Option<Want> {
         Inverse | Frame => Some(Want::Trans),
         Dx | Dy | Dz | Distance => Some(Want::Location),
         Len | Val => Some(Want::Str),
-        Mid => Some(if index == 0 { Want::Str } else { Want::Real }),
-        Defined | Encode => None,
+        Mid | IntB | LngB | FltB | DblB => Some(if index == 0 { Want::Str } else { Want::Real }),
+        Decode => Some(if index < 2 { Want::Str } else { Want::Real }),
+        Status => Some(Want::Str),
+        Defined | Encode | Last | Switch | Parameter => None,
         _ => Some(Want::Real),
     }
 }
@@ -395,7 +399,14 @@ impl Checker<'_> {
                     self.require(rotation, Want::Real, "the rotation speed");
                 }
             }
-            StmtKind::Accel { accel, decel } => {
+            StmtKind::Accel {
+                profile,
+                accel,
+                decel,
+            } => {
+                if let Some(profile) = profile {
+                    self.require(profile, Want::Real, "the ACCEL profile");
+                }
                 for value in accel.iter().chain(decel) {
                     self.require(value, Want::Real, "an ACCEL percentage");
                 }
@@ -427,7 +438,13 @@ impl Checker<'_> {
                     self.require(signal, Want::Real, "a signal number");
                 }
             }
-            StmtKind::Wait { condition } => self.require(condition, Want::Real, "the condition"),
+            StmtKind::Wait {
+                condition: Some(condition),
+            } => self.require(condition, Want::Real, "the condition"),
+            StmtKind::Tolerance {
+                tolerance: Some(tolerance),
+                ..
+            } => self.require(tolerance, Want::Real, "the tolerance"),
             StmtKind::React {
                 signal, priority, ..
             } => {
@@ -479,9 +496,21 @@ impl Checker<'_> {
                 }
             }
             StmtKind::Type { items } => items.iter().flatten().for_each(|item| self.inner(item)),
-            StmtKind::Prompt { text, target } => {
-                self.require(text, Want::Str, "the PROMPT text");
-                self.target(target);
+            StmtKind::Calls { program, args } => {
+                self.require(program, Want::Str, "the CALLS program name");
+                args.iter().flatten().for_each(|arg| self.inner(arg));
+            }
+            StmtKind::System(crate::ast::SystemStmt::Timer { timer, value }) => {
+                self.require(timer, Want::Real, "the timer number");
+                self.require(value, Want::Real, "the timer value");
+            }
+            StmtKind::Prompt { text, targets } => {
+                if let Some(text) = text {
+                    self.require(text, Want::Str, "the PROMPT text");
+                }
+                for target in targets {
+                    self.target(target);
+                }
             }
             StmtKind::Fail {
                 message: Some(message),

@@ -15,6 +15,7 @@
 mod data;
 mod expr;
 mod stmt;
+mod system;
 
 pub use expr::number;
 pub use stmt::INDENT;

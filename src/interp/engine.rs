@@ -13,9 +13,9 @@ use std::sync::Arc;
 
 use miette::NamedSource;
 
-use crate::ast::{Item, Module, Span, Stmt, StmtKind};
+use crate::ast::{Module, Span, StmtKind};
 use crate::geometry::Pose;
-use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op, compile};
+use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op};
 use crate::interp::functions::SplitMix64;
 use crate::interp::host::Host;
 use crate::interp::runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
@@ -121,8 +121,17 @@ pub(crate) enum Wait {
     /// DELAY: until the controller has run `until_tick` control periods. An end time rather
     /// than a count, so a DELAY a REACT handler interrupted ends when it would have.
     Delay { until_tick: u64 },
-    /// OPENI / CLOSEI / RELAXI: the jaws.
-    Gripper,
+    /// OPENI / CLOSEI / RELAXI: the jaws, and at least until the control period
+    /// `until_tick` (the HAND.TIME parameter after the command).
+    Gripper { until_tick: u64 },
+    /// WAIT.EVENT: until the task's event is set (`for_event`) or the control period
+    /// `until_tick` (a timeout) is reached.
+    Event {
+        for_event: bool,
+        until_tick: Option<u64>,
+    },
+    /// ATTACH of the robot another task holds: until it is free.
+    Attach,
     /// GRASP: the jaws, then the check.
     Grasp {
         minimum: f64,
@@ -162,7 +171,7 @@ pub(crate) struct Reaction {
 }
 
 #[derive(Debug, Clone)]
-enum RunState {
+pub(crate) enum RunState {
     Idle,
     Running,
     Paused,
@@ -182,8 +191,8 @@ pub struct Engine {
     pub(crate) source: Arc<NamedSource<String>>,
     pub(crate) lines: LineIndex,
     pub(crate) wait: Option<Wait>,
-    state: RunState,
-    pause_requested: bool,
+    pub(crate) state: RunState,
+    pub(crate) pause_requested: bool,
     pub(crate) options: EngineOptions,
     pub(crate) error_trap: Option<String>,
     pub(crate) reactions: Vec<Reaction>,
@@ -191,17 +200,42 @@ pub struct Engine {
     pub(crate) triggered: bool,
     /// The span of the statement of the last motion started, where a collision is reported.
     pub(crate) motion_span: Span,
-    steps: u64,
+    pub(crate) steps: u64,
     /// The call stack of a run that failed, kept for the monitor's RETRY and PROCEED.
-    failed_frames: Vec<Frame>,
+    pub(crate) failed_frames: Vec<Frame>,
     /// While [`Engine::execute_statement_now`] runs: the depth of the call stack below the
     /// immediate statement's frame. An error above it ends the statement only, never the
     /// (paused) program underneath.
-    immediate_base: Option<usize>,
+    pub(crate) immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
     /// Dry-run mode (`interp::dry_run`): `None` in a normal run.
     pub(crate) dry_run: Option<Box<crate::interp::dry_run::DryRunState>>,
+    /// The system timers (TIMER), shared by every task.
+    pub(crate) timers: crate::interp::exec::system::Timers,
+    /// The latest error of each task (`ERROR(task)`), by task number.
+    pub(crate) task_errors: [TaskError; TASK_COUNT],
+    /// The task whose state the engine's fields hold (the running one).
+    pub(crate) current_task: usize,
+    /// Every task's parked state (the current one's is in the fields above) and information.
+    pub(crate) tasks: Vec<crate::interp::tasks::TaskSlot>,
+    /// The task the robot is attached to (task 0 from the start).
+    pub(crate) robot_owner: Option<usize>,
+    /// The task scheduler's state.
+    pub(crate) scheduler: crate::interp::tasks::Scheduler,
+}
+
+/// Tasks 0..27, as a V+ controller with the V+ Extensions has (V+ Language User's Guide,
+/// "Specifying Tasks, Time Slices, and Priorities").
+pub const TASK_COUNT: usize = 28;
+
+/// The latest error of a task, as `ERROR(task, select)` reports it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TaskError {
+    /// The V+ error code (0: none yet).
+    pub code: i32,
+    /// Whether it concerned the robot (`ERROR(task, 3)` is then robot 1).
+    pub robot: bool,
 }
 
 impl Engine {
@@ -215,35 +249,16 @@ impl Engine {
         robot: Robot,
         options: EngineOptions,
     ) -> Self {
-        let lines = LineIndex::new(source);
-        let mut programs = HashMap::new();
-        let mut program_order = Vec::new();
-        let mut globals = VarTable::new();
-        for item in &module.items {
-            match item {
-                Item::Program(program) => {
-                    let key = program.name.key.clone();
-                    if let std::collections::hash_map::Entry::Vacant(slot) =
-                        programs.entry(key.clone())
-                    {
-                        program_order.push(key);
-                        slot.insert(Rc::new(compile(program, &lines)));
-                    }
-                }
-                Item::Data(section) => crate::interp::data::load_section(section, &mut globals),
-                _ => {}
-            }
-        }
-        Engine {
-            programs,
-            program_order,
-            globals,
+        let mut engine = Engine {
+            programs: HashMap::new(),
+            program_order: Vec::new(),
+            globals: VarTable::new(),
             locals: HashMap::new(),
             frames: Vec::new(),
             controller: Controller::new(robot, options.controller),
             rng: SplitMix64::new(options.seed),
             source: Arc::new(NamedSource::new(file_name, source.to_string())),
-            lines,
+            lines: LineIndex::new(source),
             wait: None,
             state: RunState::Idle,
             pause_requested: false,
@@ -258,7 +273,26 @@ impl Engine {
             immediate_base: None,
             type_pending: String::new(),
             dry_run: None,
-        }
+            timers: Default::default(),
+            task_errors: [TaskError::default(); TASK_COUNT],
+            current_task: 0,
+            tasks: crate::interp::tasks::new_slots(),
+            robot_owner: Some(0),
+            scheduler: Default::default(),
+        };
+        engine.add_module(module, source, file_name, &[]);
+        engine
+    }
+
+    /// The latest error of task `task` (-1: the current task), `None` for a number that is
+    /// not a task.
+    pub(crate) fn task_error(&self, task: i64) -> Option<TaskError> {
+        let index = if task == -1 {
+            self.current_task
+        } else {
+            usize::try_from(task).ok().filter(|&t| t < TASK_COUNT)?
+        };
+        Some(self.task_errors[index])
     }
 
     /// The names of the loaded programs, in source order (as written).
@@ -328,6 +362,8 @@ impl Engine {
     /// `SPEED 100 ALWAYS`. Writes the trace row at the current time. Variables, the arm and the
     /// clock keep their state from earlier runs of the same engine (the monitor's EXECUTE).
     pub fn start(&mut self, program: Option<&str>, args: Vec<Value>) -> Result<(), RuntimeError> {
+        // A run starts in task 0, which attaches the robot; tasks of an earlier run are over.
+        self.switch_task(0);
         let key = match program {
             Some(name) => name.to_ascii_lowercase(),
             None => self.program_order.first().cloned().ok_or_else(|| {
@@ -347,6 +383,9 @@ impl Engine {
                 Span::at(0),
             ));
         };
+        if compiled.syntax_errors > 0 {
+            return Err(self.not_executable(&compiled, Span::at(0)));
+        }
         if args.len() > compiled.params.len() {
             return Err(RuntimeError::new(
                 RuntimeErrorKind::ArgumentCount {
@@ -378,6 +417,11 @@ impl Engine {
         self.wait = None;
         self.priority = 0;
         self.state = RunState::Running;
+        self.robot_owner = Some(0);
+        let info = &mut self.tasks[0].info;
+        info.program = Some(self.frames[0].key.clone());
+        info.cycles_left = 0;
+        info.event = false;
         // `SPEED 100 ALWAYS` is assumed at each program start (spec section 3); the monitor
         // speed is the caller's and stays.
         let settings = self.controller.settings_mut();
@@ -391,6 +435,11 @@ impl Engine {
     /// paused (the motion in progress is frozen, not braked).
     pub fn pause(&mut self) {
         self.pause_requested = true;
+        for slot in &mut self.tasks {
+            if matches!(slot.parked.state, RunState::Running) {
+                slot.parked.pause_requested = true;
+            }
+        }
     }
 
     /// Resumes a paused program.
@@ -398,6 +447,12 @@ impl Engine {
         self.pause_requested = false;
         if matches!(self.state, RunState::Paused) {
             self.state = RunState::Running;
+        }
+        for slot in &mut self.tasks {
+            slot.parked.pause_requested = false;
+            if matches!(slot.parked.state, RunState::Paused) {
+                slot.parked.state = RunState::Running;
+            }
         }
     }
 
@@ -440,6 +495,16 @@ impl Engine {
         self.frames.clear();
         self.wait = None;
         self.state = RunState::Finished(Finish::Aborted);
+        // Every other task ends too.
+        for slot in &mut self.tasks {
+            if matches!(slot.parked.state, RunState::Running | RunState::Paused) {
+                slot.parked.frames.clear();
+                slot.parked.wait = None;
+                slot.parked.state = RunState::Finished(Finish::Aborted);
+            }
+            slot.info.cycles_left = 0;
+        }
+        self.scheduler.active = false;
     }
 
     /// Runs until the program ends, pauses or fails, or `budget` more steps have run
@@ -461,8 +526,26 @@ impl Engine {
         }
     }
 
-    /// Executes one step. See the module documentation.
+    /// Executes one step. See the module documentation. While several tasks run, the step is
+    /// one instruction of the task the scheduler picks, or the end of a control period
+    /// (`interp::tasks`).
     pub fn step(&mut self, host: &mut dyn Host) -> StepOutcome {
+        if self.scheduler.active && self.immediate_base.is_none() {
+            return self.schedule_step(host);
+        }
+        match self.step_task(host) {
+            StepOutcome::Finished(finish)
+                if self.immediate_base.is_none()
+                    && self.start_next_cycle(self.current_task, finish) =>
+            {
+                StepOutcome::Ran { line: 0 }
+            }
+            outcome => outcome,
+        }
+    }
+
+    /// One step of the current task.
+    pub(crate) fn step_task(&mut self, host: &mut dyn Host) -> StepOutcome {
         match &self.state {
             RunState::Idle => return StepOutcome::Finished(Finish::End),
             RunState::Finished(finish) => return StepOutcome::Finished(*finish),
@@ -488,7 +571,7 @@ impl Engine {
         }
         self.steps += 1;
         let result = match self.wait.take() {
-            Some(wait) => self.continue_wait(wait, instr, &program),
+            Some(wait) => self.continue_wait(wait, instr, &program, self.scheduler.after_tick),
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() {
                     // One period of the motion the statement waits for; a collision in it is
@@ -500,8 +583,22 @@ impl Engine {
                 }
             }
         };
+        if !self.robot_is_ours() {
+            // The robot's collisions and servo faults are its owner's.
+            let outcome = match result {
+                Ok(flow) => self.apply(flow, instr),
+                Err(err) => self.handle_error(err, instr),
+            };
+            return self.flush_type_pending(outcome, host);
+        }
         let result = match self.controller.take_collision() {
             Some(hit) => self.collision_found(hit, result),
+            None => result,
+        };
+        // Power lost while the arm moved (an emergency stop, DISABLE POWER) fails the
+        // robot's task at its motion, like a collision.
+        let result = match self.power_fault_error() {
+            Some(err) => Err(err),
             None => result,
         };
         // A servo that did not settle fails the program at its motion, like a collision.
@@ -516,7 +613,23 @@ impl Engine {
             Ok(flow) => self.apply(flow, instr),
             Err(err) => self.handle_error(err, instr),
         };
-        // A run that stops shows the text a `TYPE /N` left on its line.
+        self.flush_type_pending(outcome, host)
+    }
+
+    /// The error of a power loss while the arm moved, at the motion's statement.
+    fn power_fault_error(&mut self) -> Option<RuntimeError> {
+        let fault = self.controller.take_power_fault()?;
+        let kind = match fault {
+            crate::sim::system::PowerFault::EStop(time) => RuntimeErrorKind::EStop {
+                time: crate::interp::value::format_real(time),
+            },
+            crate::sim::system::PowerFault::PowerOff => RuntimeErrorKind::PowerOff,
+        };
+        Some(RuntimeError::new(kind, self.motion_span))
+    }
+
+    /// A run that stops shows the text a `TYPE /N` left on its line.
+    fn flush_type_pending(&mut self, outcome: StepOutcome, host: &mut dyn Host) -> StepOutcome {
         if !matches!(
             outcome,
             StepOutcome::Ran { .. } | StepOutcome::Waiting { .. }
@@ -527,119 +640,6 @@ impl Engine {
         outcome
     }
 
-    /// Runs one statement at once, as the monitor's `DO`: to completion, waiting for its
-    /// motion. Variables resolve in the current frame (when a program is paused) or globally.
-    pub fn execute_statement_now(
-        &mut self,
-        stmt: &Stmt,
-        host: &mut dyn Host,
-    ) -> Result<(), RuntimeError> {
-        if matches!(
-            stmt.kind,
-            StmtKind::If { .. }
-                | StmtKind::While { .. }
-                | StmtKind::DoUntil { .. }
-                | StmtKind::For { .. }
-                | StmtKind::Case { .. }
-        ) {
-            return Err(RuntimeError::new(
-                RuntimeErrorKind::Unsupported {
-                    keyword: "a block statement as an immediate command".into(),
-                },
-                stmt.span,
-            ));
-        }
-        let line = self.lines.line(stmt.span.start);
-        let program = Rc::new(CompiledProgram {
-            name: "(immediate)".into(),
-            params: Vec::new(),
-            code: vec![
-                Instr {
-                    op: Op::Stmt(Box::new(stmt.clone())),
-                    span: stmt.span,
-                    line,
-                },
-                Instr {
-                    op: Op::End,
-                    span: stmt.span,
-                    line,
-                },
-            ],
-            labels: HashMap::new(),
-            for_slots: 0,
-        });
-        let saved_state = std::mem::replace(&mut self.state, RunState::Running);
-        let saved_wait = self.wait.take();
-        let depth = self.frames.len();
-        let vars = self
-            .frames
-            .last()
-            .map(|f| f.vars.clone())
-            .unwrap_or_default();
-        self.frames.push(Frame {
-            program,
-            key: "(immediate)".into(),
-            pc: 0,
-            vars,
-            for_state: Vec::new(),
-            called_from: None,
-            saved_priority: None,
-            resume_wait: None,
-        });
-        let mut result = Ok(());
-        let mut steps_left = IMMEDIATE_STEP_BUDGET;
-        let outer_base = self.immediate_base.replace(depth);
-        while self.frames.len() > depth {
-            // A statement that never ends (WAIT on a condition that never holds, CALL of an
-            // endless program) must not hang the monitor.
-            if steps_left == 0 {
-                let budget = IMMEDIATE_STEP_BUDGET;
-                result = Err(self.locate(RuntimeError::new(
-                    RuntimeErrorKind::StepBudget { budget },
-                    stmt.span,
-                )));
-                self.abort_motion_now();
-                self.frames.truncate(depth);
-                break;
-            }
-            steps_left -= 1;
-            let top = self.frames.last().expect("pushed above");
-            let at_end = matches!(top.program.code[top.pc].op, Op::End);
-            if at_end && self.wait.is_none() && !self.controller.is_busy() {
-                self.frames.pop();
-                break;
-            }
-            match self.step(host) {
-                StepOutcome::Error(err) => {
-                    // `handle_error` has already dropped the immediate frames (only those).
-                    result = Err(*err);
-                    break;
-                }
-                StepOutcome::Finished(_) | StepOutcome::Paused { .. } => break,
-                _ => {}
-            }
-        }
-        self.immediate_base = outer_base;
-        if !self.type_pending.is_empty() {
-            host.type_line(&std::mem::take(&mut self.type_pending));
-        }
-        self.wait = saved_wait;
-        // Success or failure, the program underneath is as it was: paused stays paused (and
-        // resumable), running goes on running.
-        self.state = saved_state;
-        result
-    }
-
-    /// Brakes the motion in progress to a stop (the periods of the stop pass now).
-    fn abort_motion_now(&mut self) {
-        let line = self.current_line().unwrap_or(0);
-        self.controller.abort_motion("abort", line);
-        while self.controller.is_moving() {
-            self.controller.tick(line);
-        }
-        self.controller.take_collision();
-    }
-
     pub(crate) fn here_span(&self) -> Span {
         self.frames
             .last()
@@ -647,8 +647,12 @@ impl Engine {
             .map_or(Span::at(0), |i| i.span)
     }
 
-    /// Instructions that wait for the motion in progress (and the jaws) before acting.
+    /// Instructions that wait for the motion in progress (and the jaws) before acting: only in
+    /// the task the robot is attached to.
     fn needs_idle_arm(&self, instr: &Instr) -> bool {
+        if !self.owns_robot() {
+            return false;
+        }
         match &instr.op {
             Op::Stmt(stmt) => {
                 matches!(
@@ -656,7 +660,7 @@ impl Engine {
                     StmtKind::Motion { .. }
                         | StmtKind::Break
                         | StmtKind::Delay { .. }
-                        | StmtKind::Wait { .. }
+                        | StmtKind::Wait { condition: Some(_) }
                         | StmtKind::Grasp { .. }
                         | StmtKind::Tool { .. }
                         | StmtKind::Base { .. }
@@ -675,8 +679,15 @@ impl Engine {
     }
 
     /// One control period; the trace row belongs to `line` unless a motion is in progress.
-    pub(crate) fn tick(&mut self, line: u32) {
+    /// While several tasks run, the task yields instead (the scheduler ticks when every task
+    /// has): false then.
+    pub(crate) fn tick(&mut self, line: u32) -> bool {
+        if self.scheduler.active && self.immediate_base.is_none() {
+            self.scheduler.yield_request = Some(line);
+            return false;
+        }
         self.controller.tick(line);
+        true
     }
 
     pub(crate) fn jump_to_label(
@@ -782,13 +793,21 @@ impl Engine {
 
     /// Adds the place to an error.
     pub(crate) fn locate(&self, err: RuntimeError) -> RuntimeError {
-        let program = self
-            .frames
-            .last()
-            .map(|f| f.program.name.clone())
-            .unwrap_or_default();
-        let line = self.lines.line(err.span.start);
-        err.located(self.source.clone(), line, &program, self.call_chain())
+        // Spans point into the module text of the program running (modules loaded together
+        // each keep their own text); without a program, into the engine's first module.
+        match self.frames.last() {
+            Some(frame) => {
+                let line = frame.program.lines.line(err.span.start);
+                let source = frame.program.source.clone();
+                let mut err = err.located(source, line, &frame.program.name, self.call_chain());
+                err.task = self.current_task;
+                err
+            }
+            None => {
+                let line = self.lines.line(err.span.start);
+                err.located(self.source.clone(), line, "", self.call_chain())
+            }
+        }
     }
 
     /// Stops the run with `err`: the arm brakes to a stop where it is, an `error` event is
@@ -820,6 +839,10 @@ impl Engine {
 
     fn handle_error(&mut self, err: RuntimeError, instr: &Instr) -> StepOutcome {
         let err = self.locate(err);
+        self.task_errors[self.current_task] = TaskError {
+            code: err.kind.vplus_code(),
+            robot: err.kind.is_robot_error(),
+        };
         if let Some(depth) = self.immediate_base
             && self.frames.len() > depth
         {
@@ -904,17 +927,5 @@ impl Engine {
     /// The current tool pose (`HERE`).
     pub fn here(&self) -> Pose {
         self.controller.here()
-    }
-}
-
-impl Engine {
-    /// Evaluates an expression now, outside any program (the monitor, `rpl eval`); errors are
-    /// placed in this engine's source.
-    pub fn evaluate_now(
-        &mut self,
-        expr: &crate::ast::Expr,
-        _host: &mut dyn Host,
-    ) -> Result<Value, RuntimeError> {
-        self.eval(expr).map_err(|err| self.locate(err))
     }
 }
