@@ -13,12 +13,18 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 /// One error: its code, the body of `main` (the failing statement last), other programs of the
-/// module, and whether it needs the tower cell.
+/// module, whether it needs the tower cell, the line a PROMPT gets on standard input, and the
+/// text of the program's own cell file (written beside it when not empty).
 struct Case {
     code: &'static str,
     body: &'static [&'static str],
     more: &'static str,
     tower: bool,
+    answer: &'static str,
+    cell_file: &'static str,
+    /// The monitor's own code when it refuses the typed statement before running it (V+'s
+    /// monitor checks the power before a motion command), else empty.
+    monitor_refuses: &'static str,
 }
 
 const fn case(code: &'static str, body: &'static [&'static str]) -> Case {
@@ -27,6 +33,9 @@ const fn case(code: &'static str, body: &'static [&'static str]) -> Case {
         body,
         more: "",
         tower: false,
+        answer: "",
+        cell_file: "",
+        monitor_refuses: "",
     }
 }
 
@@ -53,6 +62,10 @@ const CASES: &[Case] = &[
         )
     },
     case("rpl::runtime::no_input", &["PROMPT \"how many? \", n"]),
+    Case {
+        answer: "three\n",
+        ..case("rpl::runtime::bad_input", &["PROMPT \"how many? \", n"])
+    },
     case("rpl::runtime::bad_operand", &["DRIVE 9, 10, 50"]),
     case("rpl::runtime::type_mismatch", &["$s = \"a\"", "x = 3 + $s"]),
     case("rpl::runtime::division_by_zero", &["n = 0", "x = 1 / n"]),
@@ -88,10 +101,40 @@ const CASES: &[Case] = &[
         ],
     ),
     case("rpl::motion::wrong_joint_count", &["MOVE #PPOINT(0, 1)"]),
+    case("rpl::runtime::task", &["ABORT 99"]),
+    case(
+        "rpl::runtime::robot_not_attached",
+        &["DETACH ()", "MOVE TRANS(500, 0, 400, 0, 180, 0)"],
+    ),
+    Case {
+        monitor_refuses: "rpl::monitor::power_off",
+        ..case(
+            "rpl::runtime::power_off",
+            &["DISABLE POWER", "MOVE TRANS(500, 0, 400, 0, 180, 0)"],
+        )
+    },
+    Case {
+        monitor_refuses: "rpl::monitor::power_off",
+        ..case(
+            "rpl::runtime::estop",
+            &["ESTOP", "MOVE TRANS(500, 0, 400, 0, 180, 0)"],
+        )
+    },
+    Case {
+        cell_file: "[controller]\ncalibrated = false\n",
+        ..case(
+            "rpl::runtime::not_calibrated",
+            &["MOVE TRANS(500, 0, 400, 0, 180, 0)"],
+        )
+    },
 ];
 
 /// Codes of the source that no program of this test causes, and why.
 const NOT_FROM_A_PROGRAM: &[(&str, &str)] = &[
+    (
+        "rpl::runtime::not_executable",
+        "rpl run refuses a module with syntax errors before anything runs; the monitor's EXECUTE of such a program is its own error (tests/vplus_modules.rs)",
+    ),
     (
         "rpl::runtime::step_budget",
         "50 million steps take about a minute in a debug build; its rendering goes through the same RuntimeError path (tests/interp_engine.rs)",
@@ -171,6 +214,13 @@ impl Case {
     fn write(&self, dir: &Path) -> PathBuf {
         let path = dir.join(format!("{}.rpl", self.name()));
         std::fs::write(&path, self.source()).unwrap();
+        if !self.cell_file.is_empty() {
+            std::fs::write(
+                dir.join(format!("{}.cell.toml", self.name())),
+                self.cell_file,
+            )
+            .unwrap();
+        }
         path
     }
 
@@ -230,7 +280,7 @@ fn every_case_through_rpl_run_and_its_events() {
             events.to_str().unwrap(),
         ];
         args.extend(case.cell_args());
-        let out = rpl(&args, "");
+        let out = rpl(&args, case.answer);
         let (statement, line) = case.failing();
         assert_eq!(out.status.code(), Some(1), "{}", case.code);
         let stderr = String::from_utf8_lossy(&out.stderr);
@@ -295,7 +345,7 @@ fn every_case_through_the_monitor() {
         } else {
             "WHERE\n"
         };
-        let out = rpl(&args, &format!("EXECUTE main\n{after}"));
+        let out = rpl(&args, &format!("EXECUTE main\n{}{after}", case.answer));
         let transcript = String::from_utf8_lossy(&out.stdout);
         let answer = answer_to(&transcript, "EXECUTE main");
         assert_rendered(
@@ -315,6 +365,8 @@ fn every_case_through_the_monitor() {
         for line in case.body {
             script.push_str(&format!("DO {line}\n"));
         }
+        // The failing statement is the last, so the PROMPT answer follows it.
+        script.push_str(case.answer);
         script.push_str(after);
         let out = rpl(&args, &script);
         let transcript = String::from_utf8_lossy(&out.stdout);
@@ -327,9 +379,18 @@ fn every_case_through_the_monitor() {
             );
         }
         let answer = answer_to(&transcript, &format!("DO {statement}"));
-        assert_rendered(&format!("DO, {}", case.code), answer, case.code, statement);
-        // Shown in the typed line, unless it happened inside a program the line called.
-        if case.code != "rpl::runtime::recursion_depth" {
+        if !case.monitor_refuses.is_empty() {
+            assert!(
+                answer.contains(case.monitor_refuses) && !answer.contains("Failed to read"),
+                "DO, {}: {answer}",
+                case.code
+            );
+        } else {
+            assert_rendered(&format!("DO, {}", case.code), answer, case.code, statement);
+        }
+        // Shown in the typed line, unless it happened inside a program the line called (or
+        // the monitor refused the line itself).
+        if case.code != "rpl::runtime::recursion_depth" && case.monitor_refuses.is_empty() {
             assert!(answer.contains("╭─[command:1:"), "{answer}");
         }
         if !after.is_empty() {
