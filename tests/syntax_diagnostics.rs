@@ -115,10 +115,10 @@ fn every_keyword_used_as_a_name_gets_a_working_rename() {
         "THEN", "ELSE", "END", "DO", "UNTIL", "TO", "STEP", "OF", "BY", "VALUE", "ANY", "OR",
         "XOR", "AND", "BOR", "BXOR", "MOD", "BAND",
     ];
-    // Keywords that are values or functions in an expression (TRUE, PI, HERE, SPEED(1)) are
-    // not misread there.
+    // Keywords that are values or functions in an expression (TRUE, PI, HERE, SPEED(1),
+    // ACCEL(1)) are not misread there.
     let values = [
-        "NOT", "TRUE", "FALSE", "ON", "OFF", "PI", "NULL", "HERE", "SPEED",
+        "NOT", "TRUE", "FALSE", "ON", "OFF", "PI", "NULL", "HERE", "SPEED", "ACCEL",
     ];
     for keyword in Kw::ALL {
         let word = keyword.as_str().to_ascii_lowercase();
