@@ -4,9 +4,7 @@
 //! with no such evidence, or with conflicting evidence, has no static type and is never
 //! reported: only certain mismatches are.
 
-use std::collections::HashMap;
-
-use super::{CheckDiagnostic, Context, ParamSignature, walk_stmts};
+use super::{CheckDiagnostic, Context, HashMap, ParamSignature, walk_stmts};
 use crate::ast::*;
 use crate::parser::Builtin;
 
@@ -49,13 +47,17 @@ fn note(env: &mut Env, name: &Name, ty: Ty) {
     if name.sigil != Sigil::None {
         return;
     }
-    env.entry(name.key.clone())
-        .and_modify(|known| {
+    // Looked up before inserting, so that a name already noted costs no key copy.
+    match env.get_mut(&name.key) {
+        Some(known) => {
             if *known != Some(ty) {
                 *known = None;
             }
-        })
-        .or_insert(Some(ty));
+        }
+        None => {
+            env.insert(name.key.clone(), Some(ty));
+        }
+    }
 }
 
 pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
@@ -69,7 +71,7 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
 
 /// The types of the data sections' plain names.
 fn data_types(module: &Module) -> Env {
-    let mut globals = Env::new();
+    let mut globals = Env::default();
     for item in &module.items {
         if let Item::Data(section) = item {
             let ty = match section.kind {
@@ -579,7 +581,7 @@ mod tests {
 
     #[test]
     fn types_come_from_literals_prefixes_builtins_and_declarations() {
-        let mut env = Env::new();
+        let mut env = Env::default();
         let name = |text: &str| Name::new(text, Span::default());
         note(&mut env, &name("spot"), Ty::Trans);
         note(&mut env, &name("both"), Ty::Real);

@@ -1,5 +1,7 @@
-//! `rpl test [PATH...] [--bless] [--only NAME]`: golden-file regression tests of programs' traces
-//! (see [`crate::golden`]). Prints a line per test and a final `N passed, M failed`.
+//! `rpl test [PATH...] [--bless] [--only NAME] [--max-steps N] [--partition K/N] [--jobs N]`:
+//! golden-file regression tests of programs' traces (see [`crate::golden`]), in parallel, one test per core.
+//! Prints a line per test, in path order whatever the thread count, and a final
+//! `N passed, M failed`.
 //! Exit status 0 when every test passed (or was blessed), 1 on any failure, 2 for a bad
 //! path, `--only` naming no test, no test found at all, or golden files that could not be
 //! written (`--bless`: a test's two golden files are replaced together or not at all).
@@ -8,13 +10,14 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use super::{Status, eprint_diagnostic};
-use crate::golden::{RunOptions, run_tests};
+use crate::golden::{Partition, RunOptions, discover_new, run_tests};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Programs or directories to search for tests (default: the current directory)
     pub paths: Vec<PathBuf>,
-    /// Write or update the golden files (NAME.golden.csv, NAME.golden.jsonl) instead of comparing
+    /// Write or update the golden files (NAME.golden.csv, NAME.golden.jsonl) instead of comparing;
+    /// a directory's programs without golden files get their first ones
     #[arg(long)]
     pub bless: bool,
     /// Only the test of this name (a program file's stem); repeatable
@@ -24,6 +27,13 @@ pub struct Args {
     /// for tests whose sidecar gives no `max_steps`
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: Option<u64>,
+    /// Only the K-th of N shares of the tests (1 <= K <= N), dealt round-robin in path order,
+    /// to spread a suite over the machines of a CI matrix
+    #[arg(long, value_name = "K/N")]
+    pub partition: Option<Partition>,
+    /// Tests to run at once (default: one per core)
+    #[arg(long, short = 'j', value_name = "N")]
+    pub jobs: Option<usize>,
 }
 
 pub fn run(args: Args) -> Status {
@@ -36,6 +46,8 @@ pub fn run(args: Args) -> Status {
         bless: args.bless,
         only: args.only,
         max_steps: args.max_steps,
+        jobs: args.jobs,
+        partition: args.partition,
     };
     let summary = match run_tests(&paths, &options) {
         Ok(summary) => summary,
@@ -44,12 +56,35 @@ pub fn run(args: Args) -> Status {
             return Status::BadInput;
         }
     };
+    if summary.results.is_empty()
+        && summary.discovered > 0
+        && let Some(partition) = options.partition
+    {
+        // A share of a small suite may be empty: nothing failed.
+        println!(
+            "0 passed, 0 failed (partition {partition} holds none of the {} tests)",
+            summary.discovered
+        );
+        return Status::Success;
+    }
     if summary.results.is_empty() {
         let searched: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+        let searched = searched.join(" ");
         eprintln!(
-            "rpl test: no tests under {} (a test is NAME.rpl with NAME.golden.csv or NAME.test.toml next to it)",
-            searched.join(" ")
+            "rpl test: no tests under {searched} (a test is NAME.rpl with NAME.golden.csv or NAME.test.toml next to it)"
         );
+        // Programs that would be tests once blessed: say how to make them so.
+        let new = discover_new(&paths).map_or(0, |cases| cases.len());
+        if new > 0 {
+            let (programs, their) = if new == 1 {
+                ("1 program has", "its")
+            } else {
+                (&*format!("{new} programs have"), "their")
+            };
+            eprintln!(
+                "rpl test: {programs} no golden trace yet; `rpl test {searched} --bless` writes {their} first golden files"
+            );
+        }
         return Status::BadInput;
     }
     // A closed stdout (`rpl test | head`) ends the printing, not the run: the exit status still
