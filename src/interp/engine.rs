@@ -13,9 +13,9 @@ use std::sync::Arc;
 
 use miette::NamedSource;
 
-use crate::ast::{Item, Module, Span, Stmt, StmtKind};
+use crate::ast::{Module, Span, StmtKind};
 use crate::geometry::Pose;
-use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op, compile};
+use crate::interp::compile::{CompiledProgram, Instr, LineIndex, Op};
 use crate::interp::functions::SplitMix64;
 use crate::interp::host::Host;
 use crate::interp::runtime_error::{CallSite, RuntimeError, RuntimeErrorKind};
@@ -162,7 +162,7 @@ pub(crate) struct Reaction {
 }
 
 #[derive(Debug, Clone)]
-enum RunState {
+pub(crate) enum RunState {
     Idle,
     Running,
     Paused,
@@ -182,8 +182,8 @@ pub struct Engine {
     pub(crate) source: Arc<NamedSource<String>>,
     pub(crate) lines: LineIndex,
     pub(crate) wait: Option<Wait>,
-    state: RunState,
-    pause_requested: bool,
+    pub(crate) state: RunState,
+    pub(crate) pause_requested: bool,
     pub(crate) options: EngineOptions,
     pub(crate) error_trap: Option<String>,
     pub(crate) reactions: Vec<Reaction>,
@@ -191,15 +191,34 @@ pub struct Engine {
     pub(crate) triggered: bool,
     /// The span of the statement of the last motion started, where a collision is reported.
     pub(crate) motion_span: Span,
-    steps: u64,
+    pub(crate) steps: u64,
     /// The call stack of a run that failed, kept for the monitor's RETRY and PROCEED.
-    failed_frames: Vec<Frame>,
+    pub(crate) failed_frames: Vec<Frame>,
     /// While [`Engine::execute_statement_now`] runs: the depth of the call stack below the
     /// immediate statement's frame. An error above it ends the statement only, never the
     /// (paused) program underneath.
-    immediate_base: Option<usize>,
+    pub(crate) immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
+    /// The system timers (TIMER), shared by every task.
+    pub(crate) timers: crate::interp::exec::system::Timers,
+    /// The latest error of each task (`ERROR(task)`), by task number.
+    pub(crate) task_errors: [TaskError; TASK_COUNT],
+    /// The task whose state the engine's fields hold (the running one).
+    pub(crate) current_task: usize,
+}
+
+/// Tasks 0..27, as a V+ controller with the V+ Extensions has (V+ Language User's Guide,
+/// "Specifying Tasks, Time Slices, and Priorities").
+pub const TASK_COUNT: usize = 28;
+
+/// The latest error of a task, as `ERROR(task, select)` reports it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TaskError {
+    /// The V+ error code (0: none yet).
+    pub code: i32,
+    /// Whether it concerned the robot (`ERROR(task, 3)` is then robot 1).
+    pub robot: bool,
 }
 
 impl Engine {
@@ -213,35 +232,16 @@ impl Engine {
         robot: Robot,
         options: EngineOptions,
     ) -> Self {
-        let lines = LineIndex::new(source);
-        let mut programs = HashMap::new();
-        let mut program_order = Vec::new();
-        let mut globals = VarTable::new();
-        for item in &module.items {
-            match item {
-                Item::Program(program) => {
-                    let key = program.name.key.clone();
-                    if let std::collections::hash_map::Entry::Vacant(slot) =
-                        programs.entry(key.clone())
-                    {
-                        program_order.push(key);
-                        slot.insert(Rc::new(compile(program, &lines)));
-                    }
-                }
-                Item::Data(section) => crate::interp::data::load_section(section, &mut globals),
-                _ => {}
-            }
-        }
-        Engine {
-            programs,
-            program_order,
-            globals,
+        let mut engine = Engine {
+            programs: HashMap::new(),
+            program_order: Vec::new(),
+            globals: VarTable::new(),
             locals: HashMap::new(),
             frames: Vec::new(),
             controller: Controller::new(robot, options.controller),
             rng: SplitMix64::new(options.seed),
             source: Arc::new(NamedSource::new(file_name, source.to_string())),
-            lines,
+            lines: LineIndex::new(source),
             wait: None,
             state: RunState::Idle,
             pause_requested: false,
@@ -255,7 +255,23 @@ impl Engine {
             failed_frames: Vec::new(),
             immediate_base: None,
             type_pending: String::new(),
-        }
+            timers: Default::default(),
+            task_errors: [TaskError::default(); TASK_COUNT],
+            current_task: 0,
+        };
+        engine.add_module(module, source, file_name, &[]);
+        engine
+    }
+
+    /// The latest error of task `task` (-1: the current task), `None` for a number that is
+    /// not a task.
+    pub(crate) fn task_error(&self, task: i64) -> Option<TaskError> {
+        let index = if task == -1 {
+            self.current_task
+        } else {
+            usize::try_from(task).ok().filter(|&t| t < TASK_COUNT)?
+        };
+        Some(self.task_errors[index])
     }
 
     /// The names of the loaded programs, in source order (as written).
@@ -344,6 +360,9 @@ impl Engine {
                 Span::at(0),
             ));
         };
+        if compiled.syntax_errors > 0 {
+            return Err(self.not_executable(&compiled, Span::at(0)));
+        }
         if args.len() > compiled.params.len() {
             return Err(RuntimeError::new(
                 RuntimeErrorKind::ArgumentCount {
@@ -528,119 +547,6 @@ impl Engine {
         outcome
     }
 
-    /// Runs one statement at once, as the monitor's `DO`: to completion, waiting for its
-    /// motion. Variables resolve in the current frame (when a program is paused) or globally.
-    pub fn execute_statement_now(
-        &mut self,
-        stmt: &Stmt,
-        host: &mut dyn Host,
-    ) -> Result<(), RuntimeError> {
-        if matches!(
-            stmt.kind,
-            StmtKind::If { .. }
-                | StmtKind::While { .. }
-                | StmtKind::DoUntil { .. }
-                | StmtKind::For { .. }
-                | StmtKind::Case { .. }
-        ) {
-            return Err(RuntimeError::new(
-                RuntimeErrorKind::Unsupported {
-                    keyword: "a block statement as an immediate command".into(),
-                },
-                stmt.span,
-            ));
-        }
-        let line = self.lines.line(stmt.span.start);
-        let program = Rc::new(CompiledProgram {
-            name: "(immediate)".into(),
-            params: Vec::new(),
-            code: vec![
-                Instr {
-                    op: Op::Stmt(Box::new(stmt.clone())),
-                    span: stmt.span,
-                    line,
-                },
-                Instr {
-                    op: Op::End,
-                    span: stmt.span,
-                    line,
-                },
-            ],
-            labels: HashMap::new(),
-            for_slots: 0,
-        });
-        let saved_state = std::mem::replace(&mut self.state, RunState::Running);
-        let saved_wait = self.wait.take();
-        let depth = self.frames.len();
-        let vars = self
-            .frames
-            .last()
-            .map(|f| f.vars.clone())
-            .unwrap_or_default();
-        self.frames.push(Frame {
-            program,
-            key: "(immediate)".into(),
-            pc: 0,
-            vars,
-            for_state: Vec::new(),
-            called_from: None,
-            saved_priority: None,
-            resume_wait: None,
-        });
-        let mut result = Ok(());
-        let mut steps_left = IMMEDIATE_STEP_BUDGET;
-        let outer_base = self.immediate_base.replace(depth);
-        while self.frames.len() > depth {
-            // A statement that never ends (WAIT on a condition that never holds, CALL of an
-            // endless program) must not hang the monitor.
-            if steps_left == 0 {
-                let budget = IMMEDIATE_STEP_BUDGET;
-                result = Err(self.locate(RuntimeError::new(
-                    RuntimeErrorKind::StepBudget { budget },
-                    stmt.span,
-                )));
-                self.abort_motion_now();
-                self.frames.truncate(depth);
-                break;
-            }
-            steps_left -= 1;
-            let top = self.frames.last().expect("pushed above");
-            let at_end = matches!(top.program.code[top.pc].op, Op::End);
-            if at_end && self.wait.is_none() && !self.controller.is_busy() {
-                self.frames.pop();
-                break;
-            }
-            match self.step(host) {
-                StepOutcome::Error(err) => {
-                    // `handle_error` has already dropped the immediate frames (only those).
-                    result = Err(*err);
-                    break;
-                }
-                StepOutcome::Finished(_) | StepOutcome::Paused { .. } => break,
-                _ => {}
-            }
-        }
-        self.immediate_base = outer_base;
-        if !self.type_pending.is_empty() {
-            host.type_line(&std::mem::take(&mut self.type_pending));
-        }
-        self.wait = saved_wait;
-        // Success or failure, the program underneath is as it was: paused stays paused (and
-        // resumable), running goes on running.
-        self.state = saved_state;
-        result
-    }
-
-    /// Brakes the motion in progress to a stop (the periods of the stop pass now).
-    fn abort_motion_now(&mut self) {
-        let line = self.current_line().unwrap_or(0);
-        self.controller.abort_motion("abort", line);
-        while self.controller.is_moving() {
-            self.controller.tick(line);
-        }
-        self.controller.take_collision();
-    }
-
     pub(crate) fn here_span(&self) -> Span {
         self.frames
             .last()
@@ -657,7 +563,7 @@ impl Engine {
                     StmtKind::Motion { .. }
                         | StmtKind::Break
                         | StmtKind::Delay { .. }
-                        | StmtKind::Wait { .. }
+                        | StmtKind::Wait { condition: Some(_) }
                         | StmtKind::Grasp { .. }
                         | StmtKind::Tool { .. }
                         | StmtKind::Base { .. }
@@ -782,14 +688,20 @@ impl Engine {
     }
 
     /// Adds the place to an error.
-    fn locate(&self, err: RuntimeError) -> RuntimeError {
-        let program = self
-            .frames
-            .last()
-            .map(|f| f.program.name.clone())
-            .unwrap_or_default();
-        let line = self.lines.line(err.span.start);
-        err.located(self.source.clone(), line, &program, self.call_chain())
+    pub(crate) fn locate(&self, err: RuntimeError) -> RuntimeError {
+        // Spans point into the module text of the program running (modules loaded together
+        // each keep their own text); without a program, into the engine's first module.
+        match self.frames.last() {
+            Some(frame) => {
+                let line = frame.program.lines.line(err.span.start);
+                let source = frame.program.source.clone();
+                err.located(source, line, &frame.program.name, self.call_chain())
+            }
+            None => {
+                let line = self.lines.line(err.span.start);
+                err.located(self.source.clone(), line, "", self.call_chain())
+            }
+        }
     }
 
     /// Stops the run with `err`: the arm brakes to a stop where it is, an `error` event is
@@ -821,6 +733,10 @@ impl Engine {
 
     fn handle_error(&mut self, err: RuntimeError, instr: &Instr) -> StepOutcome {
         let err = self.locate(err);
+        self.task_errors[self.current_task] = TaskError {
+            code: err.kind.vplus_code(),
+            robot: err.kind.is_robot_error(),
+        };
         if let Some(depth) = self.immediate_base
             && self.frames.len() > depth
         {
@@ -905,17 +821,5 @@ impl Engine {
     /// The current tool pose (`HERE`).
     pub fn here(&self) -> Pose {
         self.controller.here()
-    }
-}
-
-impl Engine {
-    /// Evaluates an expression now, outside any program (the monitor, `rpl eval`); errors are
-    /// placed in this engine's source.
-    pub fn evaluate_now(
-        &mut self,
-        expr: &crate::ast::Expr,
-        _host: &mut dyn Host,
-    ) -> Result<Value, RuntimeError> {
-        self.eval(expr).map_err(|err| self.locate(err))
     }
 }

@@ -21,6 +21,7 @@ use crate::sim::Controller;
 struct StateView<'a> {
     controller: &'a Controller,
     triggered: bool,
+    timers: &'a crate::interp::exec::system::Timers,
 }
 
 impl MachineState for StateView<'_> {
@@ -33,16 +34,7 @@ impl MachineState for StateView<'_> {
     }
 
     fn timer(&self, number: i64) -> Result<f64, ValueError> {
-        if !(1..=15).contains(&number) {
-            return Err(ValueError::BadArgument {
-                operation: "TIMER".into(),
-                argument: 0,
-                reason: format!("{number} is not a timer"),
-                help: "timers are 1..15".into(),
-            });
-        }
-        // Every timer starts with the run: TIMER(n) is the simulated time.
-        Ok(self.controller.time())
+        self.timers.read(number, self.controller)
     }
 
     fn speed(&self, setting: SpeedSetting) -> f64 {
@@ -104,7 +96,7 @@ fn binary_op(op: AstBinary) -> BinaryOp {
 }
 
 /// The span an error of the value layer belongs to: the operand or argument it names.
-fn place(err: ValueError, expr: &Expr) -> RuntimeError {
+pub(crate) fn place(err: ValueError, expr: &Expr) -> RuntimeError {
     let span = match (&expr.kind, err.argument()) {
         (ExprKind::Binary { lhs, rhs, .. }, Some(i)) => {
             if i == 0 {
@@ -125,7 +117,7 @@ impl Engine {
     /// Evaluates an expression in the current frame.
     pub fn eval(&mut self, expr: &Expr) -> Result<Value, RuntimeError> {
         match &expr.kind {
-            ExprKind::Number(x) => Ok(Value::Real(*x)),
+            ExprKind::Number(x) | ExprKind::Radix { value: x, .. } => Ok(Value::Real(*x)),
             ExprKind::String(s) => Ok(Value::Str(s.clone())),
             ExprKind::Constant(c) => Ok(Value::Real(match c {
                 Constant::True | Constant::On => -1.0,
@@ -210,16 +202,30 @@ impl Engine {
             }
             ExprKind::Call { function, args, .. } => {
                 // The table's look-up ignores case: no upper-case copy of the name.
-                let info = lookup(&function.text).ok_or_else(|| {
-                    RuntimeError::new(
+                let Some(info) = lookup(&function.text) else {
+                    let upper = function.text.to_ascii_uppercase();
+                    if crate::parser::UNSUPPORTED_FUNCTIONS.contains(&upper.as_str()) {
+                        // Loaded with a warning; the program depends on its value.
+                        return Err(RuntimeError::new(
+                            crate::interp::RuntimeErrorKind::Unsupported {
+                                keyword: format!("the V+ function {upper}"),
+                            },
+                            function.span,
+                        ));
+                    }
+                    return Err(RuntimeError::new(
                         ValueError::UnknownFunction {
                             name: function.text.clone(),
                         },
                         function.span,
-                    )
-                })?;
+                    ));
+                };
                 if info.kind == FunctionKind::Special {
-                    return self.defined(args, expr);
+                    return match info.name {
+                        "LAST" => self.last_index(args),
+                        "$DECODE" => self.decode(args, expr),
+                        _ => self.defined(args, expr),
+                    };
                 }
                 if info.name == "$ENCODE" {
                     let items = self.encode_items(args)?;
@@ -231,12 +237,16 @@ impl Engine {
                 for arg in args {
                     values.push(self.eval(arg)?);
                 }
+                if info.kind == FunctionKind::System {
+                    return self.system_function(info, &values, expr);
+                }
                 let result = if info.kind == FunctionKind::Pure {
                     call_pure(info.name, &values, &mut self.rng)
                 } else {
                     let view = StateView {
                         controller: &self.controller,
                         triggered: self.triggered,
+                        timers: &self.timers,
                     };
                     call_machine_of(info, &values, &view)
                 };
