@@ -8,11 +8,13 @@
 //! errors, so the interpreter never has to handle them.
 
 mod expr;
+mod io;
 mod module;
 mod span;
 mod stmt;
 
 pub use expr::*;
+pub use io::*;
 pub use module::*;
 pub use span::*;
 pub use stmt::*;

@@ -366,6 +366,8 @@ pub enum StmtKind {
     /// A statement about the controller and its tasks rather than the arm or the variables:
     /// timers, tasks and events, robot attachment, system switches and parameters.
     System(SystemStmt),
+    /// A logical-unit I/O statement (FOPEN, READ, WRITE, ...).
+    Io(super::IoStmt),
     /// `RETURN`.
     Return,
     /// `TYPE items`; an item may be empty (`TYPE`, `TYPE "a", , "b"`).

@@ -11,6 +11,7 @@
 
 mod data;
 mod expr;
+mod io;
 mod stmt;
 mod system;
 

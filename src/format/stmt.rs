@@ -344,6 +344,7 @@ fn simple_stmt(kind: &StmtKind) -> String {
         StmtKind::Calls { program, args } => super::system::calls(program, args),
         StmtKind::LoopJump { exit, count } => super::system::loop_jump(*exit, *count),
         StmtKind::System(system) => super::system::system(system),
+        StmtKind::Io(io) => super::io::io(io),
         StmtKind::Return => "RETURN".to_string(),
         StmtKind::Type { items } => keyword_then("TYPE", optional_list(items)),
         StmtKind::Prompt { text, targets } => {

@@ -94,6 +94,8 @@ builtins! {
     Time => "$TIME", 0, Some(2), "`$TIME(date, time)`: date and time as `dd-mmm-yy hh:mm:ss`";
     Last => "LAST", 1, Some(1), "`LAST(a[])`: the highest index of the array with a defined element, -1 if none";
     Decode => "$DECODE", 2, Some(3), "`$DECODE($var, $breaks, mode)`: takes the leading substring off $var and returns it";
+    IoStat => "IOSTAT", 1, Some(2), "`IOSTAT(lun, mode)`: the status of the unit's last I/O (1 success, 0 not complete, 100/101 a connection opened/closed, negative a V+ error code); mode 2 the size of the last record or file";
+    GetC => "GETC", 1, Some(2), "`GETC(lun, mode)`: the next byte from the unit (0..255), or a negative V+ error code; mode 1: do not wait";
 }
 
 /// V+ functions a pasted program may use that RPL does not provide.
@@ -101,10 +103,8 @@ pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
     "STATE",
     "SWITCH",
     "TASK",
-    "IOSTAT",
     "PARAMETER",
     "STATUS",
-    "GETC",
     "$TRUNCATE",
     "ID",
     "PRIORITY",

@@ -28,6 +28,7 @@ mod data;
 mod error;
 mod expr;
 mod format_spec;
+mod io_stmt;
 mod line;
 mod module;
 mod recovery;
@@ -41,6 +42,7 @@ pub use error::{Code, Level, SyntaxError, WithSource};
 pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
 pub use stmt::{IGNORED_STATEMENTS, UNSUPPORTED_STATEMENTS};
+pub use io_stmt::IO_STATEMENTS;
 pub use vplus::VPLUS_STATEMENTS;
 
 /// Nearest-name suggestions, shared with the static checks (`crate::check`).

@@ -17,11 +17,6 @@ use crate::lexer::{Kw, Token, Word};
 
 /// V+ statements a pasted program may contain that RPL recognises but does not execute.
 pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
-    "FOPEN",
-    "FCLOSE",
-    "FEMPTY",
-    "READ",
-    "WRITE",
     "CPON",
     "CPOFF",
     "NONULL",
@@ -42,13 +37,6 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
     "PROCEED",
     "RETRY",
     "DURATION",
-    "FOPENA",
-    "FOPENR",
-    "FOPENW",
-    "FOPEND",
-    "FCMND",
-    "FDELETE",
-    "FSEEK",
 ];
 
 /// The statements of [`UNSUPPORTED_STATEMENTS`] that change nothing in the simulation: running
@@ -555,6 +543,9 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             second,
             Some(Token::Assign) | Some(Token::LBracket) | Some(Token::Eq)
         );
+        if !looks_assigned && super::io_stmt::IO_STATEMENTS.contains(&upper.as_str()) {
+            return self.io_statement(&upper, &tokens[1..]);
+        }
         if !looks_assigned && super::vplus::VPLUS_STATEMENTS.contains(&upper.as_str()) {
             return self.vplus_statement(&upper, &tokens[1..]);
         }

@@ -398,7 +398,7 @@ impl Pendant {
         let text = self.teaching.module_text(&self.engine.global_entries());
         let parse = parse_module_text(&text);
         self.engine
-            .replace_programs(&parse.module, &text, &self.source_name);
+            .replace_programs(&parse.module, &text, &self.source_name, &parse.diagnostics);
     }
 
     // ----- what front-ends read -----

@@ -132,6 +132,8 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("$TIME", System, 0, Some(2), Str),
     info("LAST", Special, 1, Some(1), Real),
     info("$DECODE", Special, 2, Some(3), Str),
+    info("IOSTAT", System, 1, Some(2), Real),
+    info("GETC", System, 1, Some(2), Real),
 ];
 
 /// The description of the built-in function `name` (any case), if there is one.
