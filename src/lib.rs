@@ -12,6 +12,7 @@ pub mod fsutil;
 pub mod geometry;
 pub mod golden;
 pub mod interp;
+pub mod io;
 pub mod kinematics;
 pub mod lexer;
 pub mod monitor;

@@ -229,10 +229,10 @@ fn labels_on_block_lines_are_kept() {
 
 #[test]
 fn v_plus_statements_rpl_does_not_run_are_kept_with_a_warning() {
-    let (rendered, codes) = common::program_body("FOPENR (5) \"f.txt\"\nMOVET p, 20\nMOVE a");
+    let (rendered, codes) = common::program_body("FSET (5) \"/SPEED 9600\"\nMOVET p, 20\nMOVE a");
     assert_eq!(
         rendered,
-        "(unsupported FOPENR \"(5) \\\"f.txt\\\"\") (unsupported MOVET \"p, 20\") (MOVE a)"
+        "(unsupported FSET \"(5) \\\"/SPEED 9600\\\"\") (unsupported MOVET \"p, 20\") (MOVE a)"
     );
     assert_eq!(codes, ["rpl::syntax::unsupported_statement"; 2]);
     // The V+ statements RPL runs parse without a warning.

@@ -518,6 +518,7 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             }
         }
         StmtKind::System(system) => system_effects(system, &mut reads, &mut writes),
+        StmtKind::Io(io) => io_effects(io, &mut reads, &mut writes),
         StmtKind::Type { items } => reads.extend(items.iter().flatten()),
         StmtKind::Fail { message } => reads.extend(message),
         StmtKind::Unsupported { text, .. } => {
@@ -563,7 +564,24 @@ fn system_effects<'a>(
             reads.extend(task)
         }
         S::WaitEvent { mask, timeout } => reads.extend(mask.iter().chain(timeout)),
-        S::Attach { lun, mode, device } => reads.extend(lun.iter().chain(mode).chain(device)),
+        S::Attach { lun, mode, device } => {
+            reads.extend(mode.iter().chain(device));
+            // With mode bit 3 (mode 4) the controller assigns the unit to the variable: a
+            // variable with a mode that may have that bit is assigned, not read.
+            let may_allocate = match mode.as_ref().map(|m| &m.kind) {
+                Some(ExprKind::Number(x)) => (*x as i64) & 4 != 0,
+                Some(_) => true,
+                None => false,
+            };
+            match lun.as_ref().map(|l| &l.kind) {
+                Some(ExprKind::Variable(name)) if may_allocate => writes.push(name.key.clone()),
+                Some(ExprKind::Element { array, indices }) if may_allocate => {
+                    reads.extend(indices);
+                    writes.push(array.key.clone());
+                }
+                _ => reads.extend(lun),
+            }
+        }
         S::Detach { lun } => reads.extend(lun),
         S::Select { unit, .. } => reads.push(unit),
         S::Enable { switches, .. } => switches.iter().for_each(|s| name_indices(s, reads)),
@@ -586,6 +604,80 @@ fn system_effects<'a>(
             }
         }
         S::Brake | S::EStop => {}
+    }
+}
+
+/// What an I/O statement reads and assigns: READ assigns its variables (and a TCP server's
+/// handle variable, the record operand), FCMND its reply.
+fn io_effects<'a>(io: &'a IoStmt, reads: &mut Vec<&'a Expr>, writes: &mut Vec<String>) {
+    match io {
+        IoStmt::Open {
+            lun,
+            mode,
+            attributes,
+        } => {
+            reads.push(lun);
+            reads.extend(mode);
+            reads.extend(attributes.iter().flatten());
+        }
+        IoStmt::OpenFile {
+            lun,
+            record_length,
+            mode,
+            spec,
+            ..
+        } => {
+            reads.extend([lun, spec]);
+            reads.extend(record_length.iter().chain(mode));
+        }
+        IoStmt::Close { lun } | IoStmt::Empty { lun } => reads.push(lun),
+        IoStmt::Seek { lun, record } => reads.extend([lun, record]),
+        IoStmt::Command {
+            lun,
+            code,
+            out,
+            reply,
+        } => {
+            reads.extend([lun, code]);
+            reads.extend(out);
+            if let Some(reply) = reply {
+                reads.extend(indices(reply));
+                writes.extend(reply.name().map(|name| name.key.clone()));
+            }
+        }
+        IoStmt::Delete { lun, object } => reads.extend([lun, object]),
+        IoStmt::Read {
+            lun,
+            record,
+            mode,
+            targets,
+        } => {
+            reads.push(lun);
+            reads.extend(mode);
+            match record.as_ref().map(|r| &r.kind) {
+                Some(ExprKind::Variable(name)) => writes.push(name.key.clone()),
+                Some(ExprKind::Element { array, indices }) => {
+                    reads.extend(indices);
+                    writes.push(array.key.clone());
+                }
+                _ => reads.extend(record),
+            }
+            for t in targets {
+                reads.extend(indices(t));
+                writes.extend(t.name().map(|name| name.key.clone()));
+            }
+        }
+        IoStmt::Write {
+            lun,
+            record,
+            mode,
+            items,
+            ..
+        } => {
+            reads.push(lun);
+            reads.extend(record.iter().chain(mode));
+            reads.extend(items.iter().flatten());
+        }
     }
 }
 

@@ -123,6 +123,9 @@ pub(crate) enum Wait {
     Delay { until_tick: u64 },
     /// OPENI / CLOSEI / RELAXI: the jaws.
     Gripper,
+    /// A logical unit's pending operation: a client connecting (FOPEN), a WRITE the peer has
+    /// not taken yet.
+    Io { lun: i64 },
     /// GRASP: the jaws, then the check.
     Grasp {
         minimum: f64,
@@ -206,6 +209,8 @@ pub struct Engine {
     pub(crate) task_errors: [TaskError; TASK_COUNT],
     /// The task whose state the engine's fields hold (the running one).
     pub(crate) current_task: usize,
+    /// The logical units, with the sockets and files behind them.
+    pub(crate) io: crate::io::IoSystem,
 }
 
 /// Tasks 0..27, as a V+ controller with the V+ Extensions has (V+ Language User's Guide,
@@ -258,6 +263,7 @@ impl Engine {
             timers: Default::default(),
             task_errors: [TaskError::default(); TASK_COUNT],
             current_task: 0,
+            io: crate::io::IoSystem::default(),
         };
         engine.add_module(module, source, file_name, &[]);
         engine
@@ -280,6 +286,22 @@ impl Engine {
             .iter()
             .map(|key| self.programs[key].name.clone())
             .collect()
+    }
+
+    /// The logical units and devices (TCP, disk).
+    pub fn io(&self) -> &crate::io::IoSystem {
+        &self.io
+    }
+
+    /// Replaces the I/O system (its settings: listen address, sandbox, record, replay).
+    /// Units attached to the old one are closed.
+    pub fn set_io(&mut self, io: crate::io::IoSystem) {
+        self.io = io;
+    }
+
+    /// The I/O system's record so far (`--record-io`), `None` when not recording.
+    pub fn io_record(&self) -> Option<Vec<u8>> {
+        self.io.record_bytes(self.controller.dt())
     }
 
     /// The controller (arm, gripper, signals, clock).
@@ -381,6 +403,8 @@ impl Engine {
             );
         }
         self.frames.clear();
+        // V+: EXECUTE detaches every logical unit but the robot.
+        self.detach_task_units();
         self.frames.push(Frame {
             for_state: vec![(0.0, 0.0); compiled.for_slots],
             program: compiled,
@@ -510,6 +534,11 @@ impl Engine {
                     self.tick(instr.line);
                     return self.after_waiting_period(instr);
                 }
+                // A GETC that waits for a byte holds its whole statement.
+                if self.io.has_units() && !self.getc_ready(instr) {
+                    self.tick(instr.line);
+                    return self.after_waiting_period(instr);
+                }
                 self.execute(instr, &program, host)
             }
         };
@@ -584,6 +613,9 @@ impl Engine {
     /// One control period; the trace row belongs to `line` unless a motion is in progress.
     pub(crate) fn tick(&mut self, line: u32) {
         self.controller.tick(line);
+        if self.io.needs_service() {
+            self.io.service();
+        }
     }
 
     pub(crate) fn jump_to_label(
@@ -641,6 +673,7 @@ impl Engine {
                 }
                 if self.frames.is_empty() {
                     self.state = RunState::Finished(Finish::End);
+                    self.detach_task_units();
                     return StepOutcome::Finished(Finish::End);
                 }
             }
@@ -651,11 +684,13 @@ impl Engine {
             }
             Flow::Stop => {
                 self.frames.clear();
+                self.detach_task_units();
                 self.state = RunState::Finished(Finish::Stop);
                 return StepOutcome::Finished(Finish::Stop);
             }
             Flow::Halt => {
                 self.frames.clear();
+                self.detach_task_units();
                 self.state = RunState::Finished(Finish::Halt);
                 return StepOutcome::Finished(Finish::Halt);
             }

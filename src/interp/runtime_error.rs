@@ -33,6 +33,11 @@ pub enum RuntimeErrorKind {
     #[diagnostic(transparent)]
     Servo(#[from] crate::sim::ServoError),
 
+    /// An I/O statement that cannot be carried out as written (see `crate::io`).
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Io(#[from] crate::io::IoError),
+
     /// `FAIL "message"`.
     #[error("{message}")]
     #[diagnostic(
@@ -424,6 +429,7 @@ impl RuntimeErrorKind {
             #[allow(unreachable_patterns)]
             RuntimeErrorKind::Motion(_) => -613,
             RuntimeErrorKind::Servo(_) => -1003,
+            RuntimeErrorKind::Io(io) => io.vplus_code(),
             RuntimeErrorKind::Fail { .. } => -423,
             RuntimeErrorKind::UndefinedProgram { .. } => -406,
             RuntimeErrorKind::UndefinedLabel { .. } => -412,

@@ -11,6 +11,8 @@ pub const CONNECTION_OPENED: i32 = 100;
 /// *Network connection closed*: a client of a server disconnected.
 pub const CONNECTION_CLOSED: i32 = 101;
 
+/// *String variable overflow*: a record longer than READ's string variables hold.
+pub const STRING_OVERFLOW: i32 = -416;
 /// *Illegal value*.
 pub const ILLEGAL_VALUE: i32 = -402;
 /// *Invalid qualifier*: an FOPEN attribute RPL does not know.
@@ -39,6 +41,8 @@ pub const NAME_ERROR: i32 = -514;
 pub const ALREADY_ATTACHED: i32 = -515;
 /// *Not attached to logical unit*.
 pub const NOT_ATTACHED: i32 = -516;
+/// *I/O queue full*: more output queued than the peer takes.
+pub const IO_QUEUE_FULL: i32 = -517;
 /// *No data received* (a no-wait READ or GETC with nothing to return).
 pub const NO_DATA: i32 = -526;
 /// *Illegal user LUN specified*.

@@ -134,7 +134,11 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                     "FOPENA" => FileAccess::Append,
                     _ => FileAccess::Directory,
                 };
-                let min = if access == FileAccess::Directory { 0 } else { 1 };
+                let min = if access == FileAccess::Directory {
+                    0
+                } else {
+                    1
+                };
                 let spec = self
                     .io_operands(word, after, min, 1, usage, false)
                     .into_iter()
@@ -167,7 +171,9 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 }
             }
             "FCMND" => {
-                let mut strings = self.io_operands(word, after, 0, 2, usage, false).into_iter();
+                let mut strings = self
+                    .io_operands(word, after, 0, 2, usage, false)
+                    .into_iter();
                 let out = strings.next().flatten();
                 let reply = strings
                     .next()

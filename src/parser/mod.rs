@@ -39,10 +39,10 @@ mod vplus;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
+pub use io_stmt::IO_STATEMENTS;
 pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
 pub use stmt::{IGNORED_STATEMENTS, UNSUPPORTED_STATEMENTS};
-pub use io_stmt::IO_STATEMENTS;
 pub use vplus::VPLUS_STATEMENTS;
 
 /// Nearest-name suggestions, shared with the static checks (`crate::check`).

@@ -326,6 +326,7 @@ fn kind(k: &StmtKind) -> String {
         S::Calls { program, args } => format!("(CALLS {} {})", expr(program), optional_list(args)),
         S::LoopJump { exit, count } => format!("({} {count})", if *exit { "EXIT" } else { "NEXT" }),
         S::System(system) => format!("(system {system:?})"),
+        S::Io(io) => format!("(io {io:?})"),
         S::Error { body: b } => format!("(error [{}])", body(b)),
     }
 }

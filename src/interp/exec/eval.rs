@@ -237,6 +237,9 @@ impl Engine {
                 for arg in args {
                     values.push(self.eval(arg)?);
                 }
+                if matches!(info.name, "IOSTAT" | "GETC") {
+                    return self.io_function(info.name, &values, expr);
+                }
                 if info.kind == FunctionKind::System {
                     return self.system_function(info, &values, expr);
                 }

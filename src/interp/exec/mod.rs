@@ -2,6 +2,7 @@
 //! gripper statements are in [`motion`].
 
 mod eval;
+mod io;
 mod motion;
 mod special;
 pub(crate) mod system;
@@ -448,6 +449,7 @@ impl Engine {
                 stmt.span,
             )),
             StmtKind::System(system) => self.system_statement(system, stmt, line, host),
+            StmtKind::Io(io) => self.io_statement(io, line, host),
             StmtKind::Return => Ok(Flow::Return),
             StmtKind::Type { items } => {
                 let (text, newline) = self.type_text(items)?;

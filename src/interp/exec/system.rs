@@ -146,10 +146,12 @@ impl Engine {
             }
             // Until the task scheduler and the controller's switches exist, as before: the one
             // program owns the robot.
-            SystemStmt::Attach { .. }
-            | SystemStmt::Detach { .. }
-            | SystemStmt::Select { .. }
-            | SystemStmt::Enable { .. } => Ok(Flow::Next),
+            // A logical unit other than the robot's (0) is the I/O system's.
+            SystemStmt::Attach { lun, mode, device } => {
+                self.attach_statement(lun.as_ref(), mode.as_ref(), device.as_ref(), stmt)
+            }
+            SystemStmt::Detach { lun } => self.detach_statement(lun.as_ref()),
+            SystemStmt::Select { .. } | SystemStmt::Enable { .. } => Ok(Flow::Next),
             _ => Err(RuntimeError::new(
                 RuntimeErrorKind::Unsupported {
                     keyword: "this statement (not yet)".into(),

@@ -59,6 +59,7 @@ impl Engine {
                     Ok(Flow::Wait(Wait::Delay { until_tick }))
                 }
             }
+            Wait::Io { lun } => self.continue_io(lun, line),
             Wait::Gripper => {
                 if !self.controller.gripper().is_moving() {
                     return Ok(Flow::Next);
