@@ -13,6 +13,7 @@ mod eval;
 mod fk;
 mod fmt;
 mod ik;
+mod io_args;
 pub mod output;
 mod pendant;
 mod pendant_terminal;

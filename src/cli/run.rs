@@ -7,8 +7,10 @@
 //! status 0 when the run ends normally, 1 on a runtime error, 2 for bad usage or a file
 //! (module, robot, cell) that does not load, or a program to run that is not executable.
 
+use std::cell::RefCell;
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
+use std::rc::Rc;
 
 use super::{Status, eprint_diagnostic};
 use crate::cell::resolve_program_cell;
@@ -16,7 +18,7 @@ use crate::fsutil::write_atomic;
 use crate::interp::{EngineOptions, Finish, Host, ModuleText, RunOutcome, load_modules};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
 use crate::sim::{
-    EventFile, ServoMode, SharedBuffer, SyncBuffer, TraceFile, TraceSink, TraceThread,
+    EventFile, Pacer, ServoMode, SharedBuffer, SyncBuffer, TraceFile, TraceSink, TraceThread,
 };
 
 /// Whether the trace gets its worker thread: only with at least two CPUs for the process
@@ -62,6 +64,21 @@ pub struct Args {
     /// robot file; the trace gains the measured joints m1..mn and the errors e1..en)
     #[arg(long, value_enum, default_value_t = ServoArg::Ideal)]
     pub servo: ServoArg,
+    #[command(flatten)]
+    pub io: super::io_args::IoArgs,
+    /// Pace the control period to the wall clock (sleep to each period's deadline; overruns
+    /// counted and reported). On by itself while a TCP unit is open; without network units a
+    /// run goes as fast as it can
+    #[arg(long)]
+    pub realtime: bool,
+    /// Write every byte each logical unit received and sent, with the simulated time (JSON
+    /// Lines; see the README)
+    #[arg(long, value_name = "FILE", conflicts_with = "replay_io")]
+    pub record_io: Option<PathBuf>,
+    /// Run against a record of --record-io instead of sockets and files: the program gets the
+    /// recorded data at the recorded times, deterministically
+    #[arg(long, value_name = "FILE")]
+    pub replay_io: Option<PathBuf>,
 }
 
 /// `--servo`.
@@ -155,6 +172,30 @@ pub fn run(args: Args) -> Status {
         not_executable.extend(module.not_executable.iter().cloned());
     }
     engine.controller_mut().set_cell(cell);
+    let mut io_options = args.io.options(files.first().map(PathBuf::as_path));
+    io_options.record = args.record_io.is_some();
+    if let Some(path) = &args.replay_io {
+        match super::io_args::load_replay(path, args.dt) {
+            Ok(replay) => io_options.replay = Some(replay),
+            Err(message) => {
+                eprintln!("rpl run: --replay-io {message}");
+                return Status::BadInput;
+            }
+        }
+    }
+    engine.set_io(crate::io::IoSystem::new(io_options));
+    // Real-time pacing: with --realtime always, else while a TCP unit is open.
+    let pacer = Rc::new(RefCell::new(Pacer::new(args.dt)));
+    let realtime = args.realtime;
+    let hook_pacer = pacer.clone();
+    engine.set_period_hook(Some(Box::new(move |tick, network| {
+        let mut pacer = hook_pacer.borrow_mut();
+        if realtime || network {
+            pacer.pace(tick);
+        } else {
+            pacer.suspend();
+        }
+    })));
     let servo = match args.servo {
         ServoArg::Ideal => ServoMode::Ideal,
         ServoArg::Pid => ServoMode::Pid,
@@ -218,6 +259,25 @@ pub fn run(args: Args) -> Status {
     };
     let output = engine.controller_mut().finish_output();
     let mut status = Status::Success;
+    if let Some(path) = &args.record_io
+        && let Some(bytes) = engine.io_record()
+        && let Err(err) = write_atomic(path, &bytes)
+    {
+        eprintln!(
+            "rpl run: cannot write the I/O record to {}: {err}",
+            path.display()
+        );
+        status = Status::Failed;
+    }
+    if let Some(left) = engine.io().replay_remaining()
+        && left > 0
+        && matches!(outcome, RunOutcome::Finished(_))
+    {
+        eprintln!(
+            "rpl run: the replay diverged: the record holds {left} more I/O operation(s) than the program did"
+        );
+        status = Status::Failed;
+    }
     let ending = match &outcome {
         RunOutcome::Finished(Finish::End) => "finished",
         RunOutcome::Finished(Finish::Stop) => "stopped (STOP)",
@@ -249,8 +309,21 @@ pub fn run(args: Args) -> Status {
         }
     }
     let controller = engine.controller();
+    let paced = pacer.borrow().report();
+    let pacing = if paced.periods > 0 {
+        format!(
+            "; real time: {} periods, {} overrun{}, late p99 {:.2} ms, max {:.2} ms",
+            paced.periods,
+            paced.overruns,
+            if paced.overruns == 1 { "" } else { "s" },
+            paced.p99_late_ms,
+            paced.max_late_ms
+        )
+    } else {
+        String::new()
+    };
     say(format_args!(
-        "{ending}: {:.3} s simulated, {} motion{}, tool path {:.1} mm; cell {cell_choice}\n",
+        "{ending}: {:.3} s simulated, {} motion{}, tool path {:.1} mm; cell {cell_choice}{pacing}\n",
         controller.time(),
         controller.motions(),
         if controller.motions() == 1 { "" } else { "s" },

@@ -211,6 +211,9 @@ pub struct Engine {
     pub(crate) current_task: usize,
     /// The logical units, with the sockets and files behind them.
     pub(crate) io: crate::io::IoSystem,
+    /// Called after every control period a statement waits: the period count and whether a
+    /// network unit is open (a front-end's real-time pacing).
+    pub(crate) period_hook: Option<Box<dyn FnMut(u64, bool)>>,
 }
 
 /// Tasks 0..27, as a V+ controller with the V+ Extensions has (V+ Language User's Guide,
@@ -264,6 +267,7 @@ impl Engine {
             task_errors: [TaskError::default(); TASK_COUNT],
             current_task: 0,
             io: crate::io::IoSystem::default(),
+            period_hook: None,
         };
         engine.add_module(module, source, file_name, &[]);
         engine
@@ -297,6 +301,13 @@ impl Engine {
     /// Units attached to the old one are closed.
     pub fn set_io(&mut self, io: crate::io::IoSystem) {
         self.io = io;
+    }
+
+    /// Sets the function called after every control period the program waits, with the
+    /// period count and whether a TCP unit is open: where `rpl run --realtime` paces the
+    /// simulation to the wall clock (the engine itself never reads a clock).
+    pub fn set_period_hook(&mut self, hook: Option<Box<dyn FnMut(u64, bool)>>) {
+        self.period_hook = hook;
     }
 
     /// The I/O system's record so far (`--record-io`), `None` when not recording.
@@ -615,6 +626,9 @@ impl Engine {
         self.controller.tick(line);
         if self.io.needs_service() {
             self.io.service();
+        }
+        if let Some(hook) = &mut self.period_hook {
+            hook(self.controller.ticks(), self.io.network_open());
         }
     }
 

@@ -206,6 +206,7 @@ fn push_fixed6_slow(out: &mut String, x: f64) {
 
 pub mod controller;
 pub mod gripper;
+pub mod pacing;
 pub mod servo;
 pub mod signals;
 pub mod sink;
@@ -214,6 +215,7 @@ mod trace_thread;
 
 pub use controller::{Controller, ControllerOptions, MotionError, MotionSettings};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
+pub use pacing::{PaceReport, Pacer};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};
 pub use signals::{SignalKind, Signals, signal_kind};
 pub use sink::{EventFile, EventSink, NullSink, SharedBuffer, SyncBuffer, TraceFile, TraceSink};
