@@ -94,6 +94,10 @@ builtins! {
     Time => "$TIME", 0, Some(2), "`$TIME(date, time)`: date and time as `dd-mmm-yy hh:mm:ss`";
     Last => "LAST", 1, Some(1), "`LAST(a[])`: the highest index of the array with a defined element, -1 if none";
     Decode => "$DECODE", 2, Some(3), "`$DECODE($var, $breaks, mode)`: takes the leading substring off $var and returns it";
+    Task => "TASK", 0, Some(2), "`TASK(select, task)`: 0 this task's number, 1 a task's state (4 executing), 2 its status bits (2: robot attached)";
+    Status => "STATUS", 1, Some(1), "`STATUS($program)`: -1 not executing, -2 not defined, -4 not executable, -5 executing; \"\" this task's number";
+    GetEvent => "GET.EVENT", 0, Some(1), "`GET.EVENT(task)`: 1 when the task's event is set";
+    Priority => "PRIORITY", 0, Some(0), "`PRIORITY()`: the program priority (LOCK)";
     IoStat => "IOSTAT", 1, Some(2), "`IOSTAT(lun, mode)`: the status of the unit's last I/O (1 success, 0 not complete, 100/101 a connection opened/closed, negative a V+ error code); mode 2 the size of the last record or file";
     GetC => "GETC", 1, Some(2), "`GETC(lun, mode)`: the next byte from the unit (0..255), or a negative V+ error code; mode 1: do not wait";
 }
@@ -102,14 +106,10 @@ builtins! {
 pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
     "STATE",
     "SWITCH",
-    "TASK",
     "PARAMETER",
-    "STATUS",
     "$TRUNCATE",
     "ID",
-    "PRIORITY",
     "PENDANT",
-    "GET.EVENT",
 ];
 
 impl Builtin {

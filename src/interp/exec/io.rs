@@ -4,7 +4,7 @@
 //! V+ status codes for IOSTAT; a statement that cannot work as written (no such unit, not
 //! attached, the wrong device) stops the program with an `rpl::io::*` error.
 
-use crate::ast::{Expr, ExprKind, IoStmt, Sigil, Stmt, StmtKind, Target, TargetKind};
+use crate::ast::{Expr, ExprKind, IoStmt, Sigil, StmtKind, Target, TargetKind};
 use crate::interp::compile::{Instr, Op};
 use crate::interp::engine::{Engine, Flow, Wait};
 use crate::interp::functions::{EncodeItem, FormatSpec, format_number};
@@ -124,22 +124,25 @@ impl Engine {
             .to_string())
     }
 
-    /// `ATTACH (lun, mode) $device`: logical unit 0 is the robot, which the program owns
-    /// already; any other unit (or mode bit 3, which lets V+ pick the unit and assigns it to
-    /// the `lun` variable) goes to the I/O system.
-    pub(crate) fn attach_statement(
+    /// `ATTACH (lun, mode) $device` of a logical unit other than the robot's (0), or with
+    /// mode bit 3 (the controller picks the unit and assigns it to the `lun` variable): the
+    /// I/O system's. `None` for the robot.
+    pub(crate) fn attach_unit(
         &mut self,
         lun: Option<&Expr>,
         mode: Option<&Expr>,
         device: Option<&Expr>,
-        stmt: &Stmt,
-    ) -> Result<Flow, RuntimeError> {
+    ) -> Result<Option<Flow>, RuntimeError> {
         let mode_value = self.optional_whole(mode, "ATTACH mode")?;
         let allocate = mode_value & 4 != 0;
-        let device_name = match device {
-            Some(device) => Some(self.string_operand(device, "ATTACH")?),
-            None => None,
+        let requested = match (lun, allocate) {
+            (Some(lun), false) => self.whole(lun, "logical unit")?,
+            _ => 0,
         };
+        if !allocate && requested == 0 {
+            return Ok(None);
+        }
+        let span = lun.or(device).map_or(self.here_span(), |e| e.span);
         let target = if allocate {
             let Some(target) = lun.and_then(as_target) else {
                 return Err(RuntimeError::new(
@@ -147,58 +150,73 @@ impl Engine {
                         "ATTACH with mode bit 3 (mode 4) needs a real variable for the unit",
                         "write ATTACH (lun, 4) \"TCP\": the controller assigns the unit to lun",
                     ),
-                    lun.map_or(stmt.span, |l| l.span),
+                    span,
                 ));
             };
             Some(target)
         } else {
             None
         };
-        let requested = match (lun, allocate) {
-            (Some(lun), false) => self.whole(lun, "logical unit")?,
-            _ => 0,
+        let device_name = match device {
+            Some(device) => Some(self.string_operand(device, "ATTACH")?),
+            None => None,
         };
-        if !allocate && requested == 0 {
-            // The robot: the program's task owns it already (tasks and SELECT ROBOT are the
-            // task scheduler's).
-            return Ok(Flow::Next);
-        }
         let clock = self.io_clock();
         let task = self.current_task;
-        let span = lun.map_or(stmt.span, |l| l.span);
-        let (assigned, _status) = self
+        let (assigned, status) = self
             .io
             .attach(clock, task, requested, allocate, device_name.as_deref())
             .map_err(|e| io_error(e, device.map_or(span, |d| d.span)))?;
+        if status == codes::SUCCESS
+            && let Some(kind) = self.io.device(task, assigned)
+        {
+            self.tasks[task]
+                .info
+                .attached
+                .insert(assigned, kind.name().to_string());
+        }
         if let Some(target) = target {
             self.assign(&target, Value::Real(assigned as f64))?;
         }
-        Ok(Flow::Next)
+        Ok(Some(Flow::Next))
     }
 
-    /// `DETACH (lun)`: 0 (or none) the robot, else the I/O system's unit.
-    pub(crate) fn detach_statement(&mut self, lun: Option<&Expr>) -> Result<Flow, RuntimeError> {
-        let Some(lun) = lun else {
-            return Ok(Flow::Next);
-        };
-        let number = self.unit_operand(lun)?;
-        if number == 0 {
-            return Ok(Flow::Next);
-        }
+    /// `DETACH (lun)` of a logical unit other than the robot's.
+    pub(crate) fn detach_unit(&mut self, lun: i64, span: crate::ast::Span) -> Result<Flow, RuntimeError> {
+        crate::io::check_unit(lun).map_err(|e| io_error(e, span))?;
         let clock = self.io_clock();
+        let task = self.current_task;
         self.io
-            .detach(clock, self.current_task, number)
-            .map_err(|e| io_error(e, lun.span))?;
+            .detach(clock, task, lun)
+            .map_err(|e| io_error(e, span))?;
+        self.tasks[task].info.attached.remove(&lun);
         Ok(Flow::Next)
     }
 
-    /// Detaches the units of the current task (the normal end of the program, V+'s
-    /// EXECUTE). A replay that diverges here is reported by the front-end's check of what
-    /// was left unused.
-    pub(crate) fn detach_task_units(&mut self) {
+    /// Detaches every logical unit of `task` but the robot (V+: EXECUTE, KILL, the normal
+    /// end of the program). A replay that diverges here is reported by the front-end's check
+    /// of the operations left unused.
+    pub(crate) fn detach_units_of(&mut self, task: usize) {
+        self.tasks[task].info.attached.clear();
         if self.io.has_units() {
             let clock = self.io_clock();
-            let _ = self.io.detach_all(clock, self.current_task);
+            let _ = self.io.detach_all(clock, task);
+        }
+    }
+
+    /// [`Engine::detach_units_of`] the current task.
+    pub(crate) fn detach_task_units(&mut self) {
+        self.detach_units_of(self.current_task);
+    }
+
+    /// After each controller tick: queued output sent, the front-end's period hook called
+    /// (real-time pacing).
+    pub(crate) fn after_controller_tick(&mut self) {
+        if self.io.needs_service() {
+            self.io.service();
+        }
+        if let Some(hook) = &mut self.period_hook {
+            hook(self.controller.ticks(), self.io.network_open());
         }
     }
 
@@ -524,7 +542,10 @@ impl Engine {
         };
         crate::io::check_unit(lun).map_err(|e| io_error(e, span))?;
         let task = self.current_task;
-        let value = if name == "IOSTAT" {
+        let value = if name == "IOSTAT" && lun == 0 {
+            // The robot's ATTACH (the task scheduler's).
+            self.tasks[task].info.io_status.get(&0).copied().unwrap_or(codes::SUCCESS)
+        } else if name == "IOSTAT" {
             self.io
                 .iostat(task, lun, mode)
                 .map_err(|e| io_error(e, span))?
