@@ -103,14 +103,8 @@ builtins! {
 }
 
 /// V+ functions a pasted program may use that RPL does not provide.
-pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
-    "STATE",
-    "SWITCH",
-    "PARAMETER",
-    "$TRUNCATE",
-    "ID",
-    "PENDANT",
-];
+pub const UNSUPPORTED_FUNCTIONS: &[&str] =
+    &["STATE", "SWITCH", "PARAMETER", "$TRUNCATE", "ID", "PENDANT"];
 
 impl Builtin {
     /// The built-in spelled `name` (any case, prefix included).

@@ -182,7 +182,11 @@ impl Engine {
     }
 
     /// `DETACH (lun)` of a logical unit other than the robot's.
-    pub(crate) fn detach_unit(&mut self, lun: i64, span: crate::ast::Span) -> Result<Flow, RuntimeError> {
+    pub(crate) fn detach_unit(
+        &mut self,
+        lun: i64,
+        span: crate::ast::Span,
+    ) -> Result<Flow, RuntimeError> {
         crate::io::check_unit(lun).map_err(|e| io_error(e, span))?;
         let clock = self.io_clock();
         let task = self.current_task;
@@ -544,7 +548,12 @@ impl Engine {
         let task = self.current_task;
         let value = if name == "IOSTAT" && lun == 0 {
             // The robot's ATTACH (the task scheduler's).
-            self.tasks[task].info.io_status.get(&0).copied().unwrap_or(codes::SUCCESS)
+            self.tasks[task]
+                .info
+                .io_status
+                .get(&0)
+                .copied()
+                .unwrap_or(codes::SUCCESS)
         } else if name == "IOSTAT" {
             self.io
                 .iostat(task, lun, mode)
