@@ -184,6 +184,8 @@ struct Unit {
     sent: u64,
     /// A TCP unit's `/BUFFER_SIZE`.
     buffer: usize,
+    /// A disk file's fixed record length (0: variable-length records).
+    record_length: i64,
     live: Live,
 }
 
@@ -199,6 +201,7 @@ impl Unit {
             received: 0,
             sent: 0,
             buffer: attributes::DEFAULT_BUFFER_SIZE,
+            record_length: 0,
             live: Live::None,
         }
     }

@@ -452,6 +452,7 @@ impl IoSystem {
             };
             unit.opened = Opened::File { name, access };
             unit.size = entry.size.unwrap_or(0);
+            unit.record_length = record_length;
         }
         Ok(self.finish(clock, entry))
     }
@@ -806,21 +807,28 @@ impl IoSystem {
         }
     }
 
-    /// `WRITE`: `bytes` (the record, its CR-LF already appended unless `/S`) to a TCP client
-    /// (`target`: a server's client handle, 0 the client last read from) or a disk file
-    /// (`target`: a random-access record number). Pending until the peer has taken it, unless
-    /// `no_wait` (`/N`).
+    /// `WRITE`: `record` (followed by CR-LF when `line_end`, except in a file of fixed-length
+    /// records, which are padded instead) to a TCP client (`target`: a server's client
+    /// handle, 0 the client last read from) or a disk file (`target`: a random-access record
+    /// number). Pending until the peer has taken it, unless `no_wait` (`/N`).
+    #[allow(clippy::too_many_arguments)]
     pub fn write(
         &mut self,
         clock: Clock,
         task: usize,
         lun: i64,
         target: i64,
-        bytes: &[u8],
+        record: &[u8],
+        line_end: bool,
         no_wait: bool,
     ) -> Result<IoPoll<i32>, IoError> {
         let replaying = self.replay.is_some();
         let unit = self.unit_mut(task, lun)?;
+        let mut owned = record.to_vec();
+        if line_end && unit.record_length == 0 {
+            owned.extend_from_slice(b"\r\n");
+        }
+        let bytes = owned.as_slice();
         let is_tcp = unit.device == Device::Tcp;
         let mut entry = Entry::new(clock.tick, task, lun, Op::Write, codes::SUCCESS);
         entry.data = Some(bytes.to_vec());

@@ -374,7 +374,7 @@ impl Engine {
         let items: Vec<&Expr> = items.iter().flatten().collect();
         let terminal = (2..=4).contains(&number)
             && matches!(self.io.device(task, number), None | Some(Device::Terminal));
-        let (mut text, newline) = self.record_text(&items, !terminal)?;
+        let (text, newline) = self.record_text(&items, !terminal)?;
         if terminal {
             // The system terminal takes output without being attached (V+: unit 4).
             let line = self.current_line().unwrap_or(0);
@@ -385,14 +385,11 @@ impl Engine {
             }
             return Ok(Flow::Next);
         }
-        if newline {
-            text.push_str("\r\n");
-        }
         let bytes = string_bytes(&text);
         let clock = self.io_clock();
         match self
             .io
-            .write(clock, task, number, target, &bytes, no_wait)
+            .write(clock, task, number, target, &bytes, newline, no_wait)
             .map_err(|e| io_error(e, lun.span))?
         {
             IoPoll::Ready(_) => Ok(Flow::Next),
