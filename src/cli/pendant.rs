@@ -44,6 +44,8 @@ pub struct Args {
     /// Control period, seconds
     #[arg(long, default_value_t = 0.004)]
     pub dt: f64,
+    #[command(flatten)]
+    pub io: super::io_args::IoArgs,
 }
 
 /// Output buffers of a session, written atomically at its end.
@@ -172,7 +174,7 @@ fn open(args: &Args) -> Result<Pendant, Status> {
         ..PendantOptions::default()
     };
     options.engine.controller.plan.dt = args.dt;
-    Pendant::new(robot, cell, options, source.as_deref()).map_err(|parse| {
+    let mut pendant = Pendant::new(robot, cell, options, source.as_deref()).map_err(|parse| {
         let name = args
             .file
             .as_ref()
@@ -183,7 +185,10 @@ fn open(args: &Args) -> Result<Pendant, Status> {
             eprint_diagnostic(&diagnostic.with_source(&name, &text));
         }
         Status::BadInput
-    })
+    })?;
+    // COMP mode runs the taught program, which may open TCP units and disk files.
+    pendant.engine.set_io(args.io.system(args.file.as_deref()));
+    Ok(pendant)
 }
 
 fn headless(mut pendant: Pendant, script: &str, json: bool, outputs: Outputs) -> Status {

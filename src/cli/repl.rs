@@ -36,6 +36,8 @@ pub struct Args {
     /// On a terminal, run programs as fast as possible instead of following the wall clock
     #[arg(long)]
     pub fast: bool,
+    #[command(flatten)]
+    pub io: super::io_args::IoArgs,
 }
 
 pub fn run(args: Args) -> Status {
@@ -74,10 +76,12 @@ pub fn run(args: Args) -> Status {
     };
     options.engine.controller.plan.dt = args.dt;
     let files = args.files.clone();
+    let io = args.io.system(first);
     // The session is built where it is used: on the terminal front-end's worker thread.
     let make = move || {
         let mut session = Session::new(robot, options);
         session.engine.controller_mut().set_cell(cell);
+        session.engine.set_io(io);
         let mut start = Output::default();
         for file in &files {
             session.load_file(file, &mut start);

@@ -57,6 +57,16 @@ pub enum IoError {
         help: &'static str,
     },
 
+    /// READ into real variables of a record that holds something else than numbers.
+    #[error("READ into real variables: `{text}` is not a number")]
+    #[diagnostic(
+        code(rpl::io::not_a_number),
+        help(
+            "real variables take numbers separated by spaces or commas; read into a string variable to take any text (then VAL)"
+        )
+    )]
+    NotANumber { text: String },
+
     /// `--replay-io`: the program did something the record does not hold.
     #[error("the I/O replay diverged: {message}")]
     #[diagnostic(
@@ -77,6 +87,7 @@ impl IoError {
             IoError::NotAttached { .. } => codes::NOT_ATTACHED,
             IoError::NoDevice { .. } | IoError::WrongDevice { .. } => codes::ILLEGAL_COMMAND,
             IoError::BadMode { .. } => codes::ILLEGAL_VALUE,
+            IoError::NotANumber { .. } => -456,
             IoError::ReplayDiverged { .. } => codes::COMMUNICATION_ERROR,
         }
     }

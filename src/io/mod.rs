@@ -222,6 +222,41 @@ pub struct UnitSummary {
     pub sent: u64,
 }
 
+impl UnitSummary {
+    /// One line for the monitor's STATUS: `unit 5 (task 0): TCP server on port 5000, 2 of 10
+    /// clients (1, 2), 11 bytes in, 22 out, IOSTAT 1`.
+    pub fn describe(&self) -> String {
+        let what = match &self.opened {
+            Opened::Nothing => "attached, nothing open".to_string(),
+            Opened::Connecting { host } => format!("connecting to {host}"),
+            Opened::Server { port, clients } => {
+                let handles: Vec<String> = self.clients.iter().map(i64::to_string).collect();
+                let list = if handles.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", handles.join(", "))
+                };
+                format!(
+                    "server on port {port}, {} of {clients} client{}{list}",
+                    self.clients.len(),
+                    if *clients == 1 { "" } else { "s" }
+                )
+            }
+            Opened::Client { peer } => format!("client of {peer}"),
+            Opened::File { name, access } => format!("{} {name}", access.keyword()),
+        };
+        format!(
+            "unit {} (task {}): {} {what}, {} bytes in, {} out, IOSTAT {}",
+            self.unit,
+            self.task,
+            self.device.name(),
+            self.received,
+            self.sent,
+            self.status
+        )
+    }
+}
+
 /// The lowest unit V+ hands out with ATTACH mode bit 3 (0 is the robot, 1 the pendant, 2 to
 /// 4 the terminal), and the highest unit number.
 pub const FIRST_ALLOCATED_UNIT: i64 = 5;

@@ -189,6 +189,10 @@ impl Session {
                 ));
             }
         }
+        // The logical units the programs attached (TCP servers and clients, disk files).
+        for unit in self.engine.io().summaries() {
+            out.line(format!("Logical {}", unit.describe()));
+        }
     }
 }
 

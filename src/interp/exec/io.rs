@@ -503,8 +503,8 @@ impl Engine {
             let value = match fields.next() {
                 Some(field) => {
                     crate::interp::functions::string::parse_number(field).ok_or_else(|| {
-                        RuntimeError::new(
-                            RuntimeErrorKind::BadInput {
+                        io_error(
+                            IoError::NotANumber {
                                 text: field.to_string(),
                             },
                             target.span,
