@@ -210,10 +210,11 @@ pub mod pacing;
 pub mod servo;
 pub mod signals;
 pub mod sink;
+pub mod system;
 mod timescale;
 mod trace_thread;
 
-pub use controller::{Controller, ControllerOptions, MotionError, MotionSettings};
+pub use controller::{Controller, ControllerOptions, MotionError, MotionPhase, MotionSettings};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
 pub use pacing::{PaceReport, Pacer};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};

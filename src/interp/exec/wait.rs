@@ -58,12 +58,12 @@ impl Engine {
                 }
             }
             Wait::Io { lun } => self.continue_io(lun, line),
-            Wait::Gripper => {
-                if !self.controller.gripper().is_moving() {
+            Wait::Gripper { until_tick } => {
+                if !self.controller.gripper().is_moving() && self.controller.ticks() >= until_tick {
                     return Ok(Flow::Next);
                 }
                 self.tick(line);
-                Ok(Flow::Wait(Wait::Gripper))
+                Ok(Flow::Wait(Wait::Gripper { until_tick }))
             }
             Wait::Grasp {
                 minimum,
