@@ -70,10 +70,10 @@ fn two_modules_share_one_memory_of_programs_and_globals() {
     let out = rpl(&["run", &setup, &main, "--cell", "empty"]);
     assert_eq!(stdout(&out).lines().next(), Some("setup: 50 mm approach"));
     // Checked together, the main module's calls resolve in the setup module.
-    let out = rpl(&["check", &setup, &main, "--syntax-only"]);
+    let out = rpl(&["check", &setup, &main, "--no-run"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     // Alone, they do not.
-    let out = rpl(&["check", &main, "--syntax-only"]);
+    let out = rpl(&["check", &main, "--no-run"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("rpl::check::undefined_program"));
 }

@@ -8,12 +8,15 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod check_formats;
+mod check_output;
 mod check_static;
 mod eval;
 mod fk;
 mod fmt;
 mod ik;
 mod io_args;
+mod lsp;
 pub mod output;
 mod pendant;
 mod pendant_terminal;
@@ -60,7 +63,7 @@ enum Command {
     Fk(fk::Args),
     /// Inverse kinematics: joint solutions for a tool pose
     Ik(ik::Args),
-    /// Offline program test: syntax checks (then static checks and a dry run)
+    /// Offline program test: syntax and static checks, then a dry run in the cell
     Check(check::Args),
     /// Rewrite a module in canonical layout (`--check`: only report whether it is)
     Fmt(fmt::Args),
@@ -76,6 +79,8 @@ enum Command {
     Test(test::Args),
     /// Joint and tool-path plots of a trace (SVG or PNG)
     Plot(plot::Args),
+    /// The language server for editors (Language Server Protocol on stdin/stdout)
+    Lsp(lsp::Args),
 }
 
 /// Entry point of the binary.
@@ -106,6 +111,7 @@ pub fn main() -> ExitCode {
         Command::Pendant(args) => pendant::run(args),
         Command::Test(args) => test::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Lsp(args) => lsp::run(args),
     };
     status.into()
 }
