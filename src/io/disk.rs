@@ -313,7 +313,7 @@ impl DiskFile {
         if record == 0 {
             return Ok(());
         }
-        if !self.random || record < 0 || record > 16_777_216 {
+        if !self.random || !(0..=16_777_216).contains(&record) {
             return Err(codes::ILLEGAL_COMMAND);
         }
         self.position = (record as usize - 1) * self.record_length;
