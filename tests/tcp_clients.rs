@@ -2,7 +2,7 @@
 //! (`tests/clients/skill_client.py`, standard library only) over real sockets on 127.0.0.1:
 //! moves checked against `rpl fk`, a client that disconnects mid-command, one that sends 1 MB
 //! of garbage, ten clients at once, a port already in use, and a recorded session replayed
-//! to the same trace. Each scenario is one client process with its own server and port
+//! to the same trace, the server run in the monitor. Each scenario is one client process with its own server and port
 //! (the server binds port 0), bounded in wall time. Without python3 the tests say so and
 //! pass; `.ci/run` requires python3.
 
@@ -96,6 +96,11 @@ fn ten_clients_at_once_each_get_their_own_answers() {
 #[test]
 fn a_port_in_use_is_a_v_plus_status_the_program_reports() {
     scenario("port-in-use");
+}
+
+#[test]
+fn the_monitor_runs_the_server_as_a_task_paced_to_the_clock() {
+    scenario("monitor");
 }
 
 #[test]

@@ -76,3 +76,18 @@ pub fn load_replay(path: &Path, dt: f64) -> Result<Replayer, String> {
     }
     Ok(replay)
 }
+
+/// The period hook of a front-end that does not follow the wall clock by itself (the scripted
+/// monitor, `rpl repl --fast`, a headless pendant script): while a TCP unit is open the
+/// control period is paced to the wall clock, as in `rpl run`, so a program waiting on a
+/// socket does not run ahead of its client; without one, as fast as possible.
+pub fn network_pacing(dt: f64) -> Box<dyn FnMut(u64, bool)> {
+    let mut pacer = crate::sim::Pacer::new(dt);
+    Box::new(move |tick, network| {
+        if network {
+            pacer.pace(tick);
+        } else {
+            pacer.suspend();
+        }
+    })
+}

@@ -192,6 +192,11 @@ fn open(args: &Args) -> Result<Pendant, Status> {
 }
 
 fn headless(mut pendant: Pendant, script: &str, json: bool, outputs: Outputs) -> Status {
+    // The script's waits are simulated time; a TCP unit's client is not.
+    let dt = pendant.engine.controller().dt();
+    pendant
+        .engine
+        .set_period_hook(Some(super::io_args::network_pacing(dt)));
     let (name, text) = if script == "-" {
         let mut text = String::new();
         if let Err(err) = std::io::stdin().read_to_string(&mut text) {

@@ -77,11 +77,19 @@ pub fn run(args: Args) -> Status {
     options.engine.controller.plan.dt = args.dt;
     let files = args.files.clone();
     let io = args.io.system(first);
+    // The terminal front-end follows the wall clock itself, except with --fast.
+    let pace_network = !terminal || args.fast;
+    let dt = args.dt;
     // The session is built where it is used: on the terminal front-end's worker thread.
     let make = move || {
         let mut session = Session::new(robot, options);
         session.engine.controller_mut().set_cell(cell);
         session.engine.set_io(io);
+        if pace_network {
+            session
+                .engine
+                .set_period_hook(Some(super::io_args::network_pacing(dt)));
+        }
         let mut start = Output::default();
         for file in &files {
             session.load_file(file, &mut start);

@@ -9,7 +9,8 @@ with the reason on stderr.
 
     python3 skill_client.py [--rpl PATH] SCENARIO
 
-Scenarios: moves, disconnect, garbage, ten, port-in-use, replay (see each function).
+Scenarios: moves, disconnect, garbage, ten, port-in-use, replay, monitor (see each
+function).
 """
 
 import argparse
@@ -94,12 +95,15 @@ def random_joints(rng, spread=20.0):
 class Server:
     """`rpl run` of the skill server with a setup module of our own (port, clients)."""
 
-    def __init__(self, rpl, work, port=0, clients=10, extra=()):
+    def __init__(self, rpl, work, port=0, clients=10, extra=(), monitor=None):
         self.rpl = rpl
         self.work = Path(work)
         self.port = port
         self.clients = clients
         self.extra = list(extra)
+        # The lines of a scripted `rpl repl` session to run the server in, instead of
+        # `rpl run`.
+        self.monitor = monitor
         self.process = None
         self.stdout = []
         self.stderr = []
@@ -109,11 +113,19 @@ class Server:
         config.write_text(
             f".REALS\nsrv.port {self.port}\nsrv.clients {self.clients}\n.END\n"
         )
+        command = "run" if self.monitor is None else "repl"
         self.process = await asyncio.create_subprocess_exec(
-            self.rpl, "run", str(SERVER), str(config), "--disk", str(self.work / "disk"),
+            self.rpl, command, str(SERVER), str(config), "--disk", str(self.work / "disk"),
             *self.extra,
+            stdin=asyncio.subprocess.DEVNULL if self.monitor is None else asyncio.subprocess.PIPE,
             stdout=asyncio.subprocess.PIPE, stderr=asyncio.subprocess.PIPE,
         )
+        if self.monitor is not None:
+            # The whole script at once: the monitor reads the next line when EXECUTE's
+            # program has ended.
+            self.process.stdin.write("".join(f"{line}\n" for line in self.monitor).encode())
+            await self.process.stdin.drain()
+            self.process.stdin.close()
         self._readers = [
             asyncio.ensure_future(self._pump(self.process.stdout, self.stdout)),
             asyncio.ensure_future(self._pump(self.process.stderr, self.stderr)),
@@ -429,7 +441,40 @@ async def scenario_replay(rpl, work):
     check("listening" not in done.stderr, f"the replay listened:\n{done.stderr}")
 
 
+async def scenario_monitor(rpl, work):
+    """The server run as a task of the monitor (`rpl repl`, scripted): the client's session,
+    then the monitor's STATUS after the program ended (its units detached). The control
+    period followed the wall clock while the TCP unit was open: the simulated time STATUS
+    reports is no more than the session's wall time."""
+    started = asyncio.get_running_loop().time()
+    server = Server(rpl, work, monitor=["EXECUTE skill.server", "STATUS"])
+    await server.start()
+    try:
+        client = await Client.connect(server.port)
+        await joint_moves(rpl, client, random.Random(8), 3)
+        # Idle for a while: a server polling its unit without pacing would run simulated
+        # time far ahead of the clock here.
+        await asyncio.sleep(1.0)
+        kind, _ = await client.command("9", "quit")
+        check(kind == "done", "quit")
+        await client.close()
+        status = await server.finish()
+    finally:
+        server.kill()
+    wall = asyncio.get_running_loop().time() - started
+    check(status == 0, f"rpl exit status {status}:\n" + server.transcript())
+    check("skill server done: 4 commands" in server.stdout, server.transcript())
+    check("Program completed: skill.server" in server.stdout, server.transcript())
+    times = [float(m.group(1)) for line in server.stdout
+             for m in [re.search(r"^Time: ([0-9.]+) s", line)] if m]
+    check(len(times) == 1, "STATUS's time:\n" + server.transcript())
+    check(1.0 <= times[0] <= wall, f"simulated {times[0]} s in {wall:.2f} s of wall time")
+    check(not any(line.startswith("Logical unit") for line in server.stdout),
+          "units left attached after the program ended:\n" + server.transcript())
+
+
 SCENARIOS = {
+    "monitor": scenario_monitor,
     "moves": scenario_moves,
     "disconnect": scenario_disconnect,
     "garbage": scenario_garbage,
