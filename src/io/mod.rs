@@ -22,6 +22,7 @@ mod error;
 mod ops;
 pub mod record;
 pub mod tcp;
+mod transfer;
 
 pub use error::IoError;
 pub use ops::ReadResult;

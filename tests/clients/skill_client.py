@@ -89,6 +89,23 @@ def random_joints(rng, spread=20.0):
     return [round(b + rng.uniform(-spread, spread), 1) for b in BASE]
 
 
+def check_trace(path, final_pose, dt=0.004):
+    """The run's trace is consistent: one row per control period (t goes up by dt), every
+    value a finite number, and its last row's tool pose the pose the server last answered."""
+    lines = Path(path).read_text().splitlines()
+    header = lines[0].split(",")
+    check(header[:2] == ["t", "j1"], f"trace header {header}")
+    rows = [[float(v) for v in line.split(",")] for line in lines[1:]]
+    check(len(rows) > 1, "an empty trace")
+    for k, row in enumerate(rows):
+        check(len(row) == len(header), f"trace row {k + 1}: {len(row)} values")
+        check(all(math.isfinite(v) for v in row), f"trace row {k + 1}: {row}")
+        check(abs(row[0] - k * dt) < 1e-5, f"trace row {k + 1} at t={row[0]}, expected {k * dt}")
+    last = rows[-1]
+    pose = [last[header.index(name)] for name in ("x", "y", "z", "yaw", "pitch", "roll")]
+    check(same_pose(pose, final_pose), f"the trace ends at {pose}, the server answered {final_pose}")
+
+
 # ---------------------------------------------------------------- the server
 
 
@@ -309,7 +326,8 @@ def with_unknown(sent):
 async def scenario_disconnect(rpl, work):
     """A client that disconnects in the middle of a command: the server sees the connection
     close (101), drops the half line, and serves the next client."""
-    server = Server(rpl, work)
+    trace = Path(work) / "trace.csv"
+    server = Server(rpl, work, extra=["--trace", str(trace)])
     await server.start()
     try:
         first = await Client.connect(server.port)
@@ -320,7 +338,7 @@ async def scenario_disconnect(rpl, work):
         await server.wait_line(server.stdout, r"client 1 disconnected")
         second = await Client.connect(server.port)
         await joint_moves(rpl, second, random.Random(5), 2)
-        kind, _ = await second.command("9", "quit")
+        kind, pose = await second.command("9", "quit")
         check(kind == "done", "quit")
         await second.close()
         status = await server.finish()
@@ -328,12 +346,14 @@ async def scenario_disconnect(rpl, work):
         server.kill()
     check(status == 0, f"rpl exit status {status}:\n" + server.transcript())
     check("skill server done: 3 commands" in server.stdout, server.transcript())
+    check_trace(trace, pose)
 
 
 async def scenario_garbage(rpl, work):
     """A client that sends 1 MB of random bytes: the server answers the lines it can read
     as errors (unknown skills, lines too long) and still answers a real command after it."""
-    server = Server(rpl, work)
+    trace = Path(work) / "trace.csv"
+    server = Server(rpl, work, extra=["--trace", str(trace)])
     await server.start()
     try:
         client = await Client.connect(server.port)
@@ -361,19 +381,21 @@ async def scenario_garbage(rpl, work):
               f"no answer to the real command after the garbage ({len(answers)} answers)")
         check(all(b":error:" in a for a in answers[:-1]),
               f"a garbage line got another answer than an error: {answers[:5]!r}")
-        kind, _ = await client.command("78", "quit")
+        kind, pose = await client.command("78", "quit")
         check(kind == "done", "quit")
         await client.close()
         status = await server.finish()
     finally:
         server.kill()
     check(status == 0, f"rpl exit status {status}:\n" + server.transcript())
+    check_trace(trace, pose)
 
 
 async def scenario_ten(rpl, work):
     """Ten clients at once, each with its own commands: every answer goes to the client that
     asked, with its id and the right pose."""
-    server = Server(rpl, work, clients=10)
+    trace = Path(work) / "trace.csv"
+    server = Server(rpl, work, clients=10, extra=["--trace", str(trace)])
     await server.start()
     try:
         clients = await asyncio.gather(*(Client.connect(server.port) for _ in range(10)))
@@ -389,7 +411,7 @@ async def scenario_ten(rpl, work):
         line = await asyncio.wait_for(extra.reader.read(1), PATIENCE)
         check(line == b"", f"the eleventh client got {line!r}")
         await server.wait_line(server.stderr, r"(refused)")
-        kind, _ = await clients[0].command("q", "quit")
+        kind, pose = await clients[0].command("q", "quit")
         check(kind == "done", "quit")
         for client in clients:
             await client.close()
@@ -398,6 +420,7 @@ async def scenario_ten(rpl, work):
         server.kill()
     check(status == 0, f"rpl exit status {status}:\n" + server.transcript())
     check("skill server done: 21 commands" in server.stdout, server.transcript())
+    check_trace(trace, pose)
 
 
 async def scenario_port_in_use(rpl, work):
