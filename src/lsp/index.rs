@@ -273,6 +273,168 @@ impl Walker<'_> {
         }
     }
 
+    /// A V+ system statement: its expressions are reads, except switch and parameter names
+    /// (not variables), EXECUTE's program (a call) and CALIBRATE's status (a write).
+    fn system(&mut self, system: &SystemStmt) {
+        use SystemStmt as S;
+        let name_indices = |this: &mut Self, name: &Expr| {
+            if let ExprKind::Element { indices, .. } = &name.kind {
+                this.exprs(indices);
+            }
+        };
+        match system {
+            S::Timer { timer, value } => {
+                self.expr(timer);
+                self.expr(value);
+            }
+            S::Execute {
+                task,
+                program,
+                args,
+                cycles,
+                step,
+                ..
+            } => {
+                self.opt(task);
+                if let Some(program) = program {
+                    self.program_ref(program, RefKind::Call, args.len());
+                }
+                for arg in args {
+                    self.opt(arg);
+                }
+                self.opt(cycles);
+                self.opt(step);
+            }
+            S::Abort { task } | S::Kill { task } | S::Release { task } | S::Event { task, .. } => {
+                self.opt(task)
+            }
+            S::WaitEvent { mask, timeout } => {
+                self.opt(mask);
+                self.opt(timeout);
+            }
+            S::Attach { lun, mode, device } => {
+                self.opt(lun);
+                self.opt(mode);
+                self.opt(device);
+            }
+            S::Detach { lun } => self.opt(lun),
+            S::Select { unit, .. } => self.expr(unit),
+            S::Enable { switches, .. } => {
+                for switch in switches {
+                    name_indices(self, switch);
+                }
+            }
+            S::SetSwitch {
+                switch: name,
+                value,
+            }
+            | S::Parameter {
+                parameter: name,
+                value,
+            } => {
+                name_indices(self, name);
+                self.expr(value);
+            }
+            S::Calibrate { mode, status } => {
+                self.opt(mode);
+                if let Some(status) = status {
+                    self.target(status, Role::Write);
+                }
+            }
+            S::Brake | S::EStop => {}
+        }
+    }
+
+    /// An operand the statement assigns when it is a variable (a TCP server READ's handle),
+    /// else reads.
+    fn assigned_operand(&mut self, expr: &Expr) {
+        match &expr.kind {
+            ExprKind::Variable(name) => self.occurrence(name, Role::Write),
+            ExprKind::Element { array, indices } => {
+                self.occurrence(array, Role::Write);
+                self.exprs(indices);
+            }
+            _ => self.expr(expr),
+        }
+    }
+
+    /// An I/O statement: its expressions are reads, READ's variables, its handle operand
+    /// and FCMND's reply writes.
+    fn io(&mut self, io: &IoStmt) {
+        match io {
+            IoStmt::Open {
+                lun,
+                mode,
+                attributes,
+            } => {
+                self.expr(lun);
+                self.opt(mode);
+                for attribute in attributes {
+                    self.opt(attribute);
+                }
+            }
+            IoStmt::OpenFile {
+                lun,
+                record_length,
+                mode,
+                spec,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record_length);
+                self.opt(mode);
+                self.expr(spec);
+            }
+            IoStmt::Close { lun } | IoStmt::Empty { lun } => self.expr(lun),
+            IoStmt::Seek { lun, record: other } | IoStmt::Delete { lun, object: other } => {
+                self.expr(lun);
+                self.expr(other);
+            }
+            IoStmt::Command {
+                lun,
+                code,
+                out,
+                reply,
+            } => {
+                self.expr(lun);
+                self.expr(code);
+                self.opt(out);
+                if let Some(reply) = reply {
+                    self.target(reply, Role::Write);
+                }
+            }
+            IoStmt::Read {
+                lun,
+                record,
+                mode,
+                targets,
+            } => {
+                self.expr(lun);
+                if let Some(record) = record {
+                    self.assigned_operand(record);
+                }
+                self.opt(mode);
+                for target in targets {
+                    self.target(target, Role::Write);
+                }
+            }
+            IoStmt::Write {
+                lun,
+                record,
+                mode,
+                items,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record);
+                self.opt(mode);
+                for item in items {
+                    self.opt(item);
+                }
+            }
+        }
+    }
+
     fn exprs<'e>(&mut self, exprs: impl IntoIterator<Item = &'e Expr>) {
         for expr in exprs {
             self.expr(expr);
@@ -347,10 +509,28 @@ impl Walker<'_> {
         self.stmt = stmt.span;
         self.info.labels.extend(stmt.label);
         match &stmt.kind {
+            StmtKind::Tolerance { tolerance, .. } => self.opt(tolerance),
+            StmtKind::Calls { program, args } => {
+                self.expr(program);
+                for arg in args.iter().flatten() {
+                    match &arg.kind {
+                        ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
+                            self.occurrence(name, Role::ByReference)
+                        }
+                        ExprKind::Element { array, indices } => {
+                            self.occurrence(array, Role::ByReference);
+                            self.exprs(indices);
+                        }
+                        _ => self.expr(arg),
+                    }
+                }
+            }
+            StmtKind::System(system) => self.system(system),
+            StmtKind::Io(io) => self.io(io),
             StmtKind::Empty
             | StmtKind::Break
+            | StmtKind::LoopJump { .. }
             | StmtKind::Config(_)
-            | StmtKind::Tolerance { .. }
             | StmtKind::Return
             | StmtKind::Pause
             | StmtKind::Halt
@@ -502,7 +682,16 @@ impl Walker<'_> {
             StmtKind::Call { program, args, .. } => {
                 self.program_ref(program, RefKind::Call, args.len());
                 for arg in args.iter().flatten() {
-                    self.argument(arg);
+                    match &arg.kind {
+                        ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
+                            self.occurrence(name, Role::ByReference)
+                        }
+                        ExprKind::Element { array, indices } => {
+                            self.occurrence(array, Role::ByReference);
+                            self.exprs(indices);
+                        }
+                        _ => self.expr(arg),
+                    }
                 }
             }
             StmtKind::Type { items } => {
@@ -516,199 +705,10 @@ impl Walker<'_> {
                     self.target(target, Role::Write);
                 }
             }
-            StmtKind::Calls { program, args } => {
-                self.expr(program);
-                for arg in args.iter().flatten() {
-                    self.argument(arg);
-                }
-            }
-            StmtKind::LoopJump { .. } => {}
-            StmtKind::System(system) => self.system(system),
-            StmtKind::Io(io) => self.io(io),
             StmtKind::Fail { message } => self.opt(message),
             StmtKind::Error { body } => self.stmts(body),
         }
         self.stmt = outer;
-    }
-
-    /// An argument of CALL or CALLS: a bare variable is passed by reference.
-    fn argument(&mut self, arg: &Expr) {
-        match &arg.kind {
-            ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
-                self.occurrence(name, Role::ByReference)
-            }
-            ExprKind::Element { array, indices } => {
-                self.occurrence(array, Role::ByReference);
-                self.exprs(indices);
-            }
-            _ => self.expr(arg),
-        }
-    }
-
-    /// An operand the statement assigns when it is a variable (READ's handle, ATTACH's
-    /// allocated unit), else reads.
-    fn assigned_operand(&mut self, expr: &Expr) {
-        match &expr.kind {
-            ExprKind::Variable(name) => self.occurrence(name, Role::Write),
-            ExprKind::Element { array, indices } => {
-                self.occurrence(array, Role::Write);
-                self.exprs(indices);
-            }
-            _ => self.expr(expr),
-        }
-    }
-
-    /// A switch or parameter name: a name, not a variable (its index is read).
-    fn switch_name(&mut self, name: &Expr) {
-        if let ExprKind::Element { indices, .. } = &name.kind {
-            self.exprs(indices);
-        }
-    }
-
-    fn system(&mut self, system: &SystemStmt) {
-        match system {
-            SystemStmt::Timer { timer, value } => {
-                self.expr(timer);
-                self.expr(value);
-            }
-            SystemStmt::Execute {
-                task,
-                program,
-                args,
-                cycles,
-                step,
-                ..
-            } => {
-                self.opt(task);
-                if let Some(program) = program {
-                    self.program_ref(program, RefKind::Call, args.len());
-                }
-                for arg in args.iter().flatten() {
-                    self.expr(arg);
-                }
-                self.opt(cycles);
-                self.opt(step);
-            }
-            SystemStmt::Abort { task }
-            | SystemStmt::Kill { task }
-            | SystemStmt::Release { task }
-            | SystemStmt::Event { task, .. } => self.opt(task),
-            SystemStmt::WaitEvent { mask, timeout } => {
-                self.opt(mask);
-                self.opt(timeout);
-            }
-            SystemStmt::Attach { lun, mode, device } => {
-                if let Some(lun) = lun {
-                    self.assigned_operand(lun);
-                }
-                self.opt(mode);
-                self.opt(device);
-            }
-            SystemStmt::Detach { lun } => self.opt(lun),
-            SystemStmt::Select { unit, .. } => self.expr(unit),
-            SystemStmt::Enable { switches, .. } => {
-                for switch in switches {
-                    self.switch_name(switch);
-                }
-            }
-            SystemStmt::SetSwitch {
-                switch: name,
-                value,
-            }
-            | SystemStmt::Parameter {
-                parameter: name,
-                value,
-            } => {
-                self.switch_name(name);
-                self.expr(value);
-            }
-            SystemStmt::Calibrate { mode, status } => {
-                self.opt(mode);
-                if let Some(status) = status {
-                    self.target(status, Role::Write);
-                }
-            }
-            SystemStmt::Brake | SystemStmt::EStop => {}
-        }
-    }
-
-    fn io(&mut self, io: &IoStmt) {
-        match io {
-            IoStmt::Open {
-                lun,
-                mode,
-                attributes,
-            } => {
-                self.expr(lun);
-                self.opt(mode);
-                for attribute in attributes {
-                    self.opt(attribute);
-                }
-            }
-            IoStmt::OpenFile {
-                lun,
-                record_length,
-                mode,
-                spec,
-                ..
-            } => {
-                self.expr(lun);
-                self.opt(record_length);
-                self.opt(mode);
-                self.expr(spec);
-            }
-            IoStmt::Close { lun } | IoStmt::Empty { lun } => self.expr(lun),
-            IoStmt::Seek { lun, record } => {
-                self.expr(lun);
-                self.expr(record);
-            }
-            IoStmt::Command {
-                lun,
-                code,
-                out,
-                reply,
-            } => {
-                self.expr(lun);
-                self.expr(code);
-                self.opt(out);
-                if let Some(reply) = reply {
-                    self.target(reply, Role::Write);
-                }
-            }
-            IoStmt::Delete { lun, object } => {
-                self.expr(lun);
-                self.expr(object);
-            }
-            IoStmt::Read {
-                lun,
-                record,
-                mode,
-                targets,
-            } => {
-                self.expr(lun);
-                if let Some(record) = record {
-                    self.assigned_operand(record);
-                }
-                self.opt(mode);
-                for target in targets {
-                    self.target(target, Role::Write);
-                }
-            }
-            IoStmt::Write {
-                lun,
-                record,
-                mode,
-                items,
-                ..
-            } => {
-                self.expr(lun);
-                self.opt(record);
-                self.opt(mode);
-                for item in items {
-                    self.opt(item);
-                }
-            }
-        }
     }
 }
 

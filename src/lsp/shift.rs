@@ -121,6 +121,139 @@ impl Shift {
         }
     }
 
+    /// An I/O statement's operands.
+    fn io(self, io: &mut IoStmt) {
+        match io {
+            IoStmt::Open {
+                lun,
+                mode,
+                attributes,
+            } => {
+                self.expr(lun);
+                self.opt(mode);
+                self.opts(attributes);
+            }
+            IoStmt::OpenFile {
+                lun,
+                record_length,
+                mode,
+                spec,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record_length);
+                self.opt(mode);
+                self.expr(spec);
+            }
+            IoStmt::Close { lun } | IoStmt::Empty { lun } => self.expr(lun),
+            IoStmt::Seek { lun, record: other } | IoStmt::Delete { lun, object: other } => {
+                self.expr(lun);
+                self.expr(other);
+            }
+            IoStmt::Command {
+                lun,
+                code,
+                out,
+                reply,
+            } => {
+                self.expr(lun);
+                self.expr(code);
+                self.opt(out);
+                if let Some(reply) = reply {
+                    self.target(reply);
+                }
+            }
+            IoStmt::Read {
+                lun,
+                record,
+                mode,
+                targets,
+            } => {
+                self.expr(lun);
+                self.opt(record);
+                self.opt(mode);
+                for target in targets {
+                    self.target(target);
+                }
+            }
+            IoStmt::Write {
+                lun,
+                record,
+                mode,
+                items,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record);
+                self.opt(mode);
+                self.opts(items);
+            }
+        }
+    }
+
+    /// A V+ system statement's operands.
+    fn system(self, system: &mut SystemStmt) {
+        use SystemStmt as S;
+        match system {
+            S::Timer { timer, value } => {
+                self.expr(timer);
+                self.expr(value);
+            }
+            S::Execute {
+                task,
+                program,
+                args,
+                cycles,
+                step,
+                ..
+            } => {
+                self.opt(task);
+                if let Some(program) = program {
+                    self.name(program);
+                }
+                self.opts(args);
+                self.opt(cycles);
+                self.opt(step);
+            }
+            S::Abort { task } | S::Kill { task } | S::Release { task } | S::Event { task, .. } => {
+                self.opt(task)
+            }
+            S::WaitEvent { mask, timeout } => {
+                self.opt(mask);
+                self.opt(timeout);
+            }
+            S::Attach { lun, mode, device } => {
+                self.opt(lun);
+                self.opt(mode);
+                self.opt(device);
+            }
+            S::Detach { lun } => self.opt(lun),
+            S::Select { device, unit } => {
+                self.name(device);
+                self.expr(unit);
+            }
+            S::Enable { switches, .. } => self.exprs(switches),
+            S::SetSwitch {
+                switch: name,
+                value,
+            }
+            | S::Parameter {
+                parameter: name,
+                value,
+            } => {
+                self.expr(name);
+                self.expr(value);
+            }
+            S::Calibrate { mode, status } => {
+                self.opt(mode);
+                if let Some(status) = status {
+                    self.target(status);
+                }
+            }
+            S::Brake | S::EStop => {}
+        }
+    }
+
     fn opt(self, expr: &mut Option<Expr>) {
         if let Some(expr) = expr {
             self.expr(expr);
@@ -199,10 +332,17 @@ impl Shift {
         self.span(&mut stmt.span);
         self.comment(&mut stmt.comment);
         match &mut stmt.kind {
+            StmtKind::Tolerance { tolerance, .. } => self.opt(tolerance),
+            StmtKind::LoopJump { .. } => {}
+            StmtKind::Calls { program, args } => {
+                self.expr(program);
+                self.opts(args);
+            }
+            StmtKind::System(system) => self.system(system),
+            StmtKind::Io(io) => self.io(io),
             StmtKind::Empty
             | StmtKind::Break
             | StmtKind::Config(_)
-            | StmtKind::Tolerance { .. }
             | StmtKind::Return
             | StmtKind::Pause
             | StmtKind::Halt
@@ -353,143 +493,8 @@ impl Shift {
                     self.target(target);
                 }
             }
-            StmtKind::Calls { program, args } => {
-                self.expr(program);
-                self.opts(args);
-            }
-            StmtKind::LoopJump { .. } => {}
-            StmtKind::System(system) => self.system(system),
-            StmtKind::Io(io) => self.io(io),
             StmtKind::Fail { message } => self.opt(message),
             StmtKind::Error { body } => self.stmts(body),
-        }
-    }
-
-    fn system(self, system: &mut SystemStmt) {
-        match system {
-            SystemStmt::Execute {
-                task,
-                program,
-                args,
-                cycles,
-                step,
-                ..
-            } => {
-                self.opt(task);
-                if let Some(program) = program {
-                    self.name(program);
-                }
-                self.opts(args);
-                self.opt(cycles);
-                self.opt(step);
-            }
-            SystemStmt::Abort { task }
-            | SystemStmt::Kill { task }
-            | SystemStmt::Release { task }
-            | SystemStmt::Event { task, .. }
-            | SystemStmt::Detach { lun: task } => self.opt(task),
-            SystemStmt::WaitEvent { mask, timeout } => {
-                self.opt(mask);
-                self.opt(timeout);
-            }
-            SystemStmt::Attach { lun, mode, device } => {
-                self.opt(lun);
-                self.opt(mode);
-                self.opt(device);
-            }
-            SystemStmt::Select { device, unit } => {
-                self.name(device);
-                self.expr(unit);
-            }
-            SystemStmt::Enable { switches, .. } => self.exprs(switches),
-            SystemStmt::SetSwitch {
-                switch: name,
-                value,
-            }
-            | SystemStmt::Parameter {
-                parameter: name,
-                value,
-            }
-            | SystemStmt::Timer { timer: name, value } => {
-                self.expr(name);
-                self.expr(value);
-            }
-            SystemStmt::Calibrate { mode, status } => {
-                self.opt(mode);
-                if let Some(status) = status {
-                    self.target(status);
-                }
-            }
-            SystemStmt::Brake | SystemStmt::EStop => {}
-        }
-    }
-
-    fn io(self, io: &mut IoStmt) {
-        match io {
-            IoStmt::Open {
-                lun,
-                mode,
-                attributes,
-            } => {
-                self.expr(lun);
-                self.opt(mode);
-                self.opts(attributes);
-            }
-            IoStmt::OpenFile {
-                lun,
-                record_length,
-                mode,
-                spec,
-                ..
-            } => {
-                self.expr(lun);
-                self.opt(record_length);
-                self.opt(mode);
-                self.expr(spec);
-            }
-            IoStmt::Close { lun } | IoStmt::Empty { lun } => self.expr(lun),
-            IoStmt::Seek { lun, record: other } | IoStmt::Delete { lun, object: other } => {
-                self.expr(lun);
-                self.expr(other);
-            }
-            IoStmt::Command {
-                lun,
-                code,
-                out,
-                reply,
-            } => {
-                self.expr(lun);
-                self.expr(code);
-                self.opt(out);
-                if let Some(reply) = reply {
-                    self.target(reply);
-                }
-            }
-            IoStmt::Read {
-                lun,
-                record,
-                mode,
-                targets,
-            } => {
-                self.expr(lun);
-                self.opt(record);
-                self.opt(mode);
-                for target in targets {
-                    self.target(target);
-                }
-            }
-            IoStmt::Write {
-                lun,
-                record,
-                mode,
-                items,
-                ..
-            } => {
-                self.expr(lun);
-                self.opt(record);
-                self.opt(mode);
-                self.opts(items);
-            }
         }
     }
 

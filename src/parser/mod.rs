@@ -39,6 +39,7 @@ mod vplus;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
+pub use expr::MODIFIER_WORDS;
 pub use io_stmt::IO_STATEMENTS;
 pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};

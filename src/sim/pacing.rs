@@ -58,12 +58,13 @@ impl Pacer {
     }
 
     /// The simulation has computed up to period `tick`: waits until that period's deadline.
-    /// The first call starts the schedule (its period is released at once).
+    /// The first call starts the schedule (its period is released at once, and counted).
     pub fn pace(&mut self, tick: u64) {
         let Some(start) = self.start else {
             self.start = Some(Instant::now());
             self.anchor_tick = tick;
             self.last_tick = tick;
+            self.periods += 1;
             return;
         };
         if tick <= self.last_tick {
@@ -158,9 +159,9 @@ mod tests {
         for tick in 0..=25 {
             pacer.pace(tick);
         }
-        // 25 periods of 2 ms after the first: at least 50 ms of wall time.
+        // 25 periods of 2 ms after the first: at least 50 ms of wall time; 26 paced.
         assert!(start.elapsed() >= Duration::from_millis(50));
-        assert_eq!(pacer.report().periods, 25);
+        assert_eq!(pacer.report().periods, 26);
     }
 
     #[test]
