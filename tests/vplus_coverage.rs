@@ -289,7 +289,8 @@ fn the_classification_follows_the_tables() {
     assert_eq!(classify("CALLS", "PI"), Support::Runs);
     assert_eq!(classify("IF GOTO", "PI"), Support::Runs);
     assert_eq!(classify("SINGLE", "PI"), Support::Ignored);
-    assert_eq!(classify("FOPENR", "PI"), Support::Refused);
+    assert_eq!(classify("FOPENR", "PI"), Support::Runs);
+    assert_eq!(classify("FSET", "PI"), Support::Refused);
     assert_eq!(classify("GCLEAR", "PI"), Support::Unknown);
     assert_eq!(classify("$DECODE", "SF"), Support::Runs);
     assert_eq!(classify("TRUE", "RF"), Support::Runs);

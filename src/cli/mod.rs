@@ -15,6 +15,7 @@ mod eval;
 mod fk;
 mod fmt;
 mod ik;
+mod io_args;
 mod lsp;
 pub mod output;
 mod pendant;

@@ -345,6 +345,96 @@ impl Walker<'_> {
         }
     }
 
+    /// An operand the statement assigns when it is a variable (a TCP server READ's handle),
+    /// else reads.
+    fn assigned_operand(&mut self, expr: &Expr) {
+        match &expr.kind {
+            ExprKind::Variable(name) => self.occurrence(name, Role::Write),
+            ExprKind::Element { array, indices } => {
+                self.occurrence(array, Role::Write);
+                self.exprs(indices);
+            }
+            _ => self.expr(expr),
+        }
+    }
+
+    /// An I/O statement: its expressions are reads, READ's variables, its handle operand
+    /// and FCMND's reply writes.
+    fn io(&mut self, io: &IoStmt) {
+        match io {
+            IoStmt::Open {
+                lun,
+                mode,
+                attributes,
+            } => {
+                self.expr(lun);
+                self.opt(mode);
+                for attribute in attributes {
+                    self.opt(attribute);
+                }
+            }
+            IoStmt::OpenFile {
+                lun,
+                record_length,
+                mode,
+                spec,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record_length);
+                self.opt(mode);
+                self.expr(spec);
+            }
+            IoStmt::Close { lun } | IoStmt::Empty { lun } => self.expr(lun),
+            IoStmt::Seek { lun, record: other } | IoStmt::Delete { lun, object: other } => {
+                self.expr(lun);
+                self.expr(other);
+            }
+            IoStmt::Command {
+                lun,
+                code,
+                out,
+                reply,
+            } => {
+                self.expr(lun);
+                self.expr(code);
+                self.opt(out);
+                if let Some(reply) = reply {
+                    self.target(reply, Role::Write);
+                }
+            }
+            IoStmt::Read {
+                lun,
+                record,
+                mode,
+                targets,
+            } => {
+                self.expr(lun);
+                if let Some(record) = record {
+                    self.assigned_operand(record);
+                }
+                self.opt(mode);
+                for target in targets {
+                    self.target(target, Role::Write);
+                }
+            }
+            IoStmt::Write {
+                lun,
+                record,
+                mode,
+                items,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record);
+                self.opt(mode);
+                for item in items {
+                    self.opt(item);
+                }
+            }
+        }
+    }
+
     fn exprs<'e>(&mut self, exprs: impl IntoIterator<Item = &'e Expr>) {
         for expr in exprs {
             self.expr(expr);
@@ -436,6 +526,7 @@ impl Walker<'_> {
                 }
             }
             StmtKind::System(system) => self.system(system),
+            StmtKind::Io(io) => self.io(io),
             StmtKind::Empty
             | StmtKind::Break
             | StmtKind::LoopJump { .. }

@@ -121,6 +121,76 @@ impl Shift {
         }
     }
 
+    /// An I/O statement's operands.
+    fn io(self, io: &mut IoStmt) {
+        match io {
+            IoStmt::Open {
+                lun,
+                mode,
+                attributes,
+            } => {
+                self.expr(lun);
+                self.opt(mode);
+                self.opts(attributes);
+            }
+            IoStmt::OpenFile {
+                lun,
+                record_length,
+                mode,
+                spec,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record_length);
+                self.opt(mode);
+                self.expr(spec);
+            }
+            IoStmt::Close { lun } | IoStmt::Empty { lun } => self.expr(lun),
+            IoStmt::Seek { lun, record: other } | IoStmt::Delete { lun, object: other } => {
+                self.expr(lun);
+                self.expr(other);
+            }
+            IoStmt::Command {
+                lun,
+                code,
+                out,
+                reply,
+            } => {
+                self.expr(lun);
+                self.expr(code);
+                self.opt(out);
+                if let Some(reply) = reply {
+                    self.target(reply);
+                }
+            }
+            IoStmt::Read {
+                lun,
+                record,
+                mode,
+                targets,
+            } => {
+                self.expr(lun);
+                self.opt(record);
+                self.opt(mode);
+                for target in targets {
+                    self.target(target);
+                }
+            }
+            IoStmt::Write {
+                lun,
+                record,
+                mode,
+                items,
+                ..
+            } => {
+                self.expr(lun);
+                self.opt(record);
+                self.opt(mode);
+                self.opts(items);
+            }
+        }
+    }
+
     /// A V+ system statement's operands.
     fn system(self, system: &mut SystemStmt) {
         use SystemStmt as S;
@@ -269,6 +339,7 @@ impl Shift {
                 self.opts(args);
             }
             StmtKind::System(system) => self.system(system),
+            StmtKind::Io(io) => self.io(io),
             StmtKind::Empty
             | StmtKind::Break
             | StmtKind::Config(_)

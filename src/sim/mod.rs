@@ -191,6 +191,7 @@ fn push_fixed6_slow(out: &mut String, x: f64) {
 
 pub mod controller;
 pub mod gripper;
+pub mod pacing;
 pub mod servo;
 pub mod signals;
 pub mod sink;
@@ -199,6 +200,7 @@ mod timescale;
 
 pub use controller::{Controller, ControllerOptions, MotionError, MotionPhase, MotionSettings};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
+pub use pacing::{PaceReport, Pacer};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};
 pub use signals::{SignalKind, Signals, signal_kind};
 pub use sink::{EventFile, EventSink, NullSink, SharedBuffer, TraceFile, TraceSink};

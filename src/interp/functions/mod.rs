@@ -140,6 +140,7 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("STATE", System, 1, Some(1), Real),
     info("SWITCH", Special, 1, Some(1), Real),
     info("PARAMETER", Special, 1, Some(1), Real),
+    info("GETC", System, 1, Some(2), Real),
 ];
 
 /// The description of the built-in function `name` (any case), if there is one.

@@ -144,6 +144,7 @@ impl Engine {
             .map(|owner| self.tasks[owner].info.yield_line)
             .unwrap_or(0);
         self.controller.tick(line);
+        self.after_controller_tick();
         self.scheduler.slice = 0;
         for slot in &mut self.tasks {
             let info = &mut slot.info;
