@@ -80,6 +80,12 @@ fn two_modules_share_one_memory_of_programs_and_globals() {
         summary.contains("cell.main: cycle time 7.332 s, 12 motions"),
         "{summary}"
     );
+    // The setup module's helpers, which only the main module calls, count as executed: the
+    // set checks without a warning.
+    assert!(
+        summary.ends_with("2 files checked: 0 errors, 0 warnings\n"),
+        "{summary}"
+    );
     // Alone, they do not.
     let out = rpl(&["check", &main, "--no-run"]);
     assert_eq!(out.status.code(), Some(1));
@@ -122,12 +128,24 @@ fn a_dry_run_reports_another_modules_error_at_the_call_that_led_there() {
         message.contains("in lib.broken at") && message.ends_with("lib.v2:6)"),
         "{message}"
     );
-    // Nothing of lib.v2's lines is counted in app.v2's coverage: app.v2 ran every line.
+    // Nothing of lib.v2's lines is counted in app.v2's coverage: app.v2 ran every line; and
+    // lib.broken, which only app.v2 calls, is covered by app.v2's dry run.
+    let never: Vec<&serde_json::Value> = json["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["code"] == "rpl::dryrun::never_executed")
+        .collect();
+    assert!(never.is_empty(), "{never:#?}");
+    let lib_only = rpl(&["check", &lib, "--cell", "empty", "--format", "json"]);
+    let json: serde_json::Value = serde_json::from_slice(&lib_only.stdout).unwrap();
     assert!(
-        !problems
+        json["diagnostics"]
+            .as_array()
+            .unwrap()
             .iter()
-            .any(|p| p["code"] == "rpl::dryrun::never_executed"),
-        "{problems:#?}"
+            .any(|d| d["code"] == "rpl::dryrun::never_executed" && d["line"] == 5),
+        "alone, lib.broken is never executed: {json:#}"
     );
 }
 

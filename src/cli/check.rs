@@ -11,6 +11,7 @@
 //! depend on the thread count. Exit status: 0 when no file has errors (warnings allowed), 1 when
 //! one has, 2 for bad usage or a file, robot or cell that cannot be read.
 
+use std::collections::BTreeSet;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -22,6 +23,7 @@ use super::check_output::{FileResult, Finding, LineIndex, Origin, human, json_do
 use crate::cell::{Cell, CellChoice, resolve_program_cell};
 use crate::check::External;
 use crate::dryrun::configs::try_all;
+use crate::dryrun::coverage::{Statements, never_executed};
 use crate::dryrun::perturb::{Perturbation, parse_spec, run_perturbed};
 use crate::dryrun::{DEFAULT_STEP_BUDGET, Options, OtherModule, Severity};
 use crate::parser;
@@ -153,13 +155,14 @@ pub fn run(mut args: Args) -> Status {
         external,
         modules,
     };
-    let results: Vec<FileResult> = setup
+    let mut results: Vec<FileResult> = setup
         .args
         .files
         .par_iter()
         .enumerate()
         .map(|(i, path)| check_file(&setup, i, path))
         .collect();
+    shared_coverage(&setup, &mut results);
     let mut status = Status::Success;
     for result in &results {
         if result.bad_input.is_some() {
@@ -190,6 +193,73 @@ pub fn run(mut args: Args) -> Status {
 fn cell_for(setup: &Setup, file: &Path) -> Result<(Cell, CellChoice), String> {
     resolve_program_cell(Some(file), setup.args.cell.as_deref())
         .map_err(|err| crate::diagnostic::render_plain(&err))
+}
+
+/// Coverage across a module set: a file's statements that another file's dry run executed
+/// (a setup module's helpers that only the main module calls) are not reported never executed.
+fn shared_coverage(setup: &Setup, results: &mut [FileResult]) {
+    if setup.modules.len() < 2 {
+        return;
+    }
+    let code = "rpl::dryrun::never_executed";
+    for i in 0..results.len() {
+        let Some(Some(module)) = setup.modules.get(i) else {
+            continue;
+        };
+        let mut others: BTreeSet<u32> = BTreeSet::new();
+        for (j, other) in results.iter().enumerate() {
+            if j != i {
+                for report in &other.programs {
+                    if let Some(lines) = report.other_lines.get(&module.name) {
+                        others.extend(lines);
+                    }
+                }
+            }
+        }
+        let result = &mut results[i];
+        let Some(report) = result.programs.first() else {
+            continue;
+        };
+        if others.is_empty() || report.uncovered.is_empty() {
+            continue;
+        }
+        let statements = Statements::of(&module.module, &module.source);
+        let uncovered = |line: u32| {
+            report
+                .uncovered
+                .iter()
+                .any(|r| (r.first..=r.last).contains(&line))
+        };
+        let executed: BTreeSet<u32> = statements
+            .lines()
+            .filter(|&line| !uncovered(line) || others.contains(&line))
+            .collect();
+        let ranges = statements.uncovered(&executed);
+        result.findings.retain(|f| f.code != code);
+        let source = result.source.clone();
+        let index = LineIndex::new(&source);
+        let mut problems = Vec::new();
+        let mut kept = Vec::new();
+        for (program, range, span) in ranges {
+            kept.push(range);
+            let problem = never_executed(program, range, span);
+            let render = result.render(setup.color);
+            let finding = Finding::from_problem(
+                &result.name,
+                &source,
+                &index,
+                &problem,
+                Origin::DryRun,
+                render,
+            );
+            result.findings.push(finding);
+            problems.push(problem);
+        }
+        let report = &mut result.programs[0];
+        report.problems.retain(|p| p.code != code);
+        report.uncovered = kept;
+        report.problems.extend(problems);
+    }
 }
 
 /// The programs every file defines (for the static checks) and, for several files, every

@@ -6,7 +6,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::ast::{Item, Module, Span};
-use crate::dryrun::LineRange;
+use crate::dryrun::{LineRange, Problem, Severity};
 use crate::interp::compile::{LineIndex, Op, compile};
 
 /// A statement: its line and span.
@@ -71,6 +71,11 @@ impl Statements {
         self.by_line.get(&line).copied().unwrap_or(Span::at(0))
     }
 
+    /// Every statement's line.
+    pub fn lines(&self) -> impl Iterator<Item = u32> + '_ {
+        self.by_line.keys().copied()
+    }
+
     /// The statements never executed, as ranges of consecutive statements, per program: (the
     /// program, the range, the span from the first statement to the end of the last).
     pub fn uncovered(&self, executed: &BTreeSet<u32>) -> Vec<(String, LineRange, Span)> {
@@ -102,5 +107,25 @@ impl Statements {
             out.extend(run.map(|(r, span)| (program.clone(), r, span)));
         }
         out
+    }
+}
+
+/// The warning for statements never executed: `range` of `program`, at `span`.
+pub fn never_executed(program: String, range: LineRange, span: Span) -> Problem {
+    let lines = if range.first == range.last {
+        format!("line {}", range.first)
+    } else {
+        format!("lines {}-{}", range.first, range.last)
+    };
+    Problem {
+        code: "rpl::dryrun::never_executed".into(),
+        severity: Severity::Warning,
+        message: format!("{lines} of {program} never executed in the dry run"),
+        help: Some("no path the dry run took reaches these statements".into()),
+        span,
+        line: range.first,
+        program,
+        calls: Vec::new(),
+        t: None,
     }
 }

@@ -92,6 +92,7 @@ pub fn run(
             uncovered: Vec::new(),
             motions: Vec::new(),
             steps: 0,
+            other_lines: Default::default(),
         },
         collider: Collider::new(cell, &gripper),
         watch: GripWatch::default(),
@@ -151,6 +152,7 @@ impl Driver {
             // Whether the statement about to run is another module's (then the CALL in this
             // module that led there).
             let foreign_before = self.foreign_call_line(engine);
+            let module_before = foreign_before.and_then(|_| engine.current_module_name());
             let outcome = engine.step(&mut host);
             let line = match &outcome {
                 StepOutcome::Ran { line } | StepOutcome::Waiting { line } => Some(*line),
@@ -160,6 +162,13 @@ impl Driver {
             };
             // Inside another module's program, the line in this module is the CALL that led
             // there (and the other module's lines are not this module's coverage).
+            if let (Some(module), Some(raw)) = (module_before, line) {
+                self.report
+                    .other_lines
+                    .entry(module)
+                    .or_default()
+                    .insert(raw);
+            }
             let (line, foreign) = match (line, foreign_before) {
                 (Some(_), Some(call)) => (Some(call), true),
                 (line, _) => (line, false),
@@ -563,22 +572,11 @@ impl Driver {
         }
         for (program, range, span) in self.statements.uncovered(&self.executed) {
             self.report.uncovered.push(range);
-            let lines = if range.first == range.last {
-                format!("line {}", range.first)
-            } else {
-                format!("lines {}-{}", range.first, range.last)
-            };
-            self.report.problems.push(Problem {
-                code: "rpl::dryrun::never_executed".into(),
-                severity: Severity::Warning,
-                message: format!("{lines} of {program} never executed in the dry run"),
-                help: Some("no path the dry run took reaches these statements".into()),
-                span,
-                line: range.first,
-                program,
-                calls: Vec::new(),
-                t: None,
-            });
+            self.report
+                .problems
+                .push(crate::dryrun::coverage::never_executed(
+                    program, range, span,
+                ));
         }
         // In the order they happened; coverage (no time) last, in line order.
         self.report.problems.sort_by(|a, b| {

@@ -179,6 +179,9 @@ pub struct ProgramReport {
     pub motions: Vec<MotionRecord>,
     /// Steps the engine took.
     pub steps: u64,
+    /// Lines of the other modules' programs the dry run executed, by module name (the other
+    /// files of `rpl check a.v2 b.v2` count them in their own coverage).
+    pub other_lines: std::collections::BTreeMap<String, std::collections::BTreeSet<u32>>,
 }
 
 impl ProgramReport {

@@ -352,6 +352,13 @@ impl Engine {
         self.controller.settings_mut().monitor_speed = percent.clamp(1.0, 100.0);
     }
 
+    /// The name of the module (its file) the current task's program belongs to.
+    pub fn current_module_name(&self) -> Option<String> {
+        self.frames
+            .last()
+            .map(|f| f.program.source.name().to_string())
+    }
+
     /// The 1-based source line the program is at, if it is running.
     pub fn current_line(&self) -> Option<u32> {
         let frame = self.frames.last()?;
