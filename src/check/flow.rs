@@ -20,42 +20,85 @@
 //!   argument of `DEFINED(x)` is not a read; an unsupported V+ statement may assign any name its
 //!   text mentions. Array elements are tracked per array.
 //! - Each variable is reported once per program, at its first offending read.
+//!
+//! Cost: the state is a bit set over the program's tracked (`AUTO`) variables, so a statement
+//! costs its own size, and a branch, a join or a jump copies or merges the set a machine word
+//! (64 variables) at a time; nothing is hashed per statement per variable. A loop head adds
+//! what its body assigns (one walk of the body per enclosing loop: at most 64 levels).
 
-use std::collections::{HashMap, HashSet};
+use std::borrow::Cow;
 
 use super::names::{label_target, stmt_labels};
-use super::{CheckDiagnostic, Context, walk_stmts};
+use super::{CheckDiagnostic, Context, HashMap, HashSet, walk_stmts};
 use crate::ast::*;
 use crate::parser::Builtin;
 
-/// The variables that may be assigned at a point; `None` where the point is unreachable.
-type State = Option<HashSet<String>>;
+/// A set of tracked variables, by index, a bit each.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Bits(Vec<u64>);
+
+impl Bits {
+    fn empty(size: usize) -> Self {
+        Bits(vec![0; size.div_ceil(64)])
+    }
+
+    fn insert(&mut self, index: usize) {
+        self.0[index / 64] |= 1 << (index % 64);
+    }
+
+    fn contains(&self, index: usize) -> bool {
+        self.0[index / 64] & (1 << (index % 64)) != 0
+    }
+
+    /// Adds `other`'s members; whether any was new.
+    fn union_with(&mut self, other: &Bits) -> bool {
+        let mut grew = false;
+        for (word, more) in self.0.iter_mut().zip(&other.0) {
+            let joined = *word | more;
+            grew |= joined != *word;
+            *word = joined;
+        }
+        grew
+    }
+}
+
+/// The tracked variables that may be assigned at a point; `None` where the point is
+/// unreachable.
+type State = Option<Bits>;
 
 fn join(a: State, b: &State) -> State {
     match (a, b) {
         (None, b) => b.clone(),
         (a, None) => a,
         (Some(mut a), Some(b)) => {
-            a.extend(b.iter().cloned());
+            a.union_with(b);
             Some(a)
         }
     }
 }
 
 pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
-    let mut assigned_anywhere: HashSet<String> = context
+    // Names are borrowed from the tree (only the few a V+ statement's text mentions, and the
+    // external globals, are owned): the sets cost no copy per statement.
+    let externals: Vec<String> = context
         .external
         .globals
         .iter()
         .map(|name| name.to_ascii_lowercase())
         .collect();
+    let writes: Vec<HashSet<Cow<'_, str>>> = context
+        .programs
+        .iter()
+        .map(|p| writes_in(&p.body))
+        .collect();
+    let mut assigned_anywhere: HashSet<&str> = externals.iter().map(String::as_str).collect();
     for item in &context.module.items {
         if let Item::Data(section) = item {
-            assigned_anywhere.extend(section.entries.iter().map(|e| e.name.key.clone()));
+            assigned_anywhere.extend(section.entries.iter().map(|e| e.name.key.as_str()));
         }
     }
-    for program in &context.programs {
-        assigned_anywhere.extend(program_writes(program));
+    for (program, writes) in context.programs.iter().zip(&writes) {
+        assigned_anywhere.extend(writes.iter().map(|name| name.as_ref()));
         walk_stmts(&program.body, &mut |stmt| {
             if let StmtKind::Declare {
                 class: DeclClass::Global,
@@ -63,28 +106,30 @@ pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
                 ..
             } = &stmt.kind
             {
-                assigned_anywhere.extend(names.iter().map(|d| d.name.key.clone()));
+                assigned_anywhere.extend(names.iter().map(|d| d.name.key.as_str()));
             }
         });
     }
-    for program in &context.programs {
-        check_program(program, &assigned_anywhere, out);
+    for (program, writes) in context.programs.iter().zip(&writes) {
+        check_program(program, writes, &assigned_anywhere, out);
     }
 }
 
 /// Every name some statement of `program` may assign.
 pub(super) fn program_writes(program: &Program) -> HashSet<String> {
     writes_in(&program.body)
+        .into_iter()
+        .map(Cow::into_owned)
+        .collect()
 }
 
 /// Every name some statement of `stmts` (blocks included) may assign.
-fn writes_in(stmts: &[Stmt]) -> HashSet<String> {
-    let mut writes = HashSet::new();
+fn writes_in(stmts: &[Stmt]) -> HashSet<Cow<'_, str>> {
+    let mut writes = HashSet::default();
     walk_stmts(stmts, &mut |stmt| {
-        let effects = effects(&stmt.kind);
-        writes.extend(effects.writes);
+        writes.extend(effects(&stmt.kind).writes);
         if let StmtKind::For { variable, .. } = &stmt.kind {
-            writes.extend(variable.name().map(|name| name.key.clone()));
+            writes.extend(variable.name().map(|name| Cow::from(name.key.as_str())));
         }
     });
     writes
@@ -92,12 +137,13 @@ fn writes_in(stmts: &[Stmt]) -> HashSet<String> {
 
 fn check_program(
     program: &Program,
-    assigned_anywhere: &HashSet<String>,
+    own_writes: &HashSet<Cow<'_, str>>,
+    assigned_anywhere: &HashSet<&str>,
     out: &mut Vec<CheckDiagnostic>,
 ) {
     let params: HashSet<String> = program.params.iter().map(|p| p.name.key.clone()).collect();
-    let mut auto = HashSet::new();
-    let mut local = HashSet::new();
+    let mut auto = HashSet::default();
+    let mut local = HashSet::default();
     walk_stmts(&program.body, &mut |stmt| {
         if let StmtKind::Declare { class, names, .. } = &stmt.kind {
             let set = match class {
@@ -108,7 +154,6 @@ fn check_program(
             set.extend(names.iter().map(|d| d.name.key.clone()));
         }
     });
-    let own_writes = program_writes(program);
     // Names no statement anywhere can assign: every read of them is reported.
     let unassignable = |key: &str| {
         if params.contains(key) || auto.contains(key) {
@@ -119,41 +164,66 @@ fn check_program(
             !assigned_anywhere.contains(key)
         }
     };
-    let tracked: HashSet<String> = auto.difference(&params).cloned().collect();
+    let mut tracked: Vec<&String> = auto.difference(&params).collect();
+    tracked.sort();
+    let tracked: HashMap<&str, usize> = tracked
+        .into_iter()
+        .enumerate()
+        .map(|(index, key)| (key.as_str(), index))
+        .collect();
+    let start = Some(Bits::empty(tracked.len()));
     let mut flow = Flow {
         tracked: &tracked,
         unassignable: &unassignable,
-        label_in: HashMap::new(),
+        classes: HashMap::default(),
+        label_in: HashMap::default(),
         changed: false,
-        report: false,
-        reported: HashSet::new(),
+        reported: HashSet::default(),
         out: Vec::new(),
+        reads: Vec::new(),
     };
-    // Grow the label states to a fixpoint (each pass only adds names), then report once.
+    // Grow the label states to a fixpoint (each pass only adds names). A pass that changes no
+    // label state read every label in its final state, so its reports are the answer: code
+    // without jumps takes one pass, code with forward jumps only two.
     loop {
         flow.changed = false;
-        flow.block(&program.body, Some(HashSet::new()));
+        flow.reported.clear();
+        flow.out.clear();
+        flow.block(&program.body, start.clone());
         if !flow.changed {
             break;
         }
     }
-    flow.report = true;
-    flow.block(&program.body, Some(HashSet::new()));
     out.append(&mut flow.out);
 }
 
 struct Flow<'a> {
-    tracked: &'a HashSet<String>,
+    /// The tracked variables and their bit in a [`State`].
+    tracked: &'a HashMap<&'a str, usize>,
     unassignable: &'a dyn Fn(&str) -> bool,
-    label_in: HashMap<u32, HashSet<String>>,
+    /// What each name read so far is, so a read costs one lookup.
+    classes: HashMap<&'a str, Class>,
+    label_in: HashMap<u32, Bits>,
     changed: bool,
-    report: bool,
     reported: HashSet<String>,
     out: Vec<CheckDiagnostic>,
+    /// The names one expression reads (kept between reads, so they cost no allocation).
+    reads: Vec<&'a Name>,
 }
 
-impl Flow<'_> {
-    fn block(&mut self, stmts: &[Stmt], mut state: State) -> State {
+/// What a read of a name needs to be checked against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    /// An AUTO variable: its bit in the state.
+    Tracked(usize),
+    /// Nothing can assign it: every read is reported.
+    Unassignable,
+    /// Something may assign it: never reported.
+    Free,
+}
+
+impl<'a> Flow<'a> {
+    fn block(&mut self, stmts: &'a [Stmt], mut state: State) -> State {
         for stmt in stmts {
             state = self.stmt(stmt, state);
         }
@@ -162,10 +232,22 @@ impl Flow<'_> {
 
     fn jump(&mut self, label: u32, state: &State) {
         let Some(state) = state else { return };
-        let entry = self.label_in.entry(label).or_default();
-        for name in state {
-            if entry.insert(name.clone()) {
+        match self.label_in.get_mut(&label) {
+            Some(entry) => self.changed |= entry.union_with(state),
+            None => {
+                self.label_in.insert(label, state.clone());
                 self.changed = true;
+            }
+        }
+    }
+
+    /// Adds the tracked ones of `names` to `state`.
+    fn assign<'n>(&self, state: &mut State, names: impl IntoIterator<Item = &'n str>) {
+        if let Some(bits) = state {
+            for name in names {
+                if let Some(&index) = self.tracked.get(name) {
+                    bits.insert(index);
+                }
             }
         }
     }
@@ -177,16 +259,31 @@ impl Flow<'_> {
         }
     }
 
-    fn read(&mut self, expr: &Expr, state: &State) {
+    fn class(&mut self, key: &'a str) -> Class {
+        if let Some(&class) = self.classes.get(key) {
+            return class;
+        }
+        let class = match self.tracked.get(key) {
+            Some(&index) => Class::Tracked(index),
+            None if (self.unassignable)(key) => Class::Unassignable,
+            None => Class::Free,
+        };
+        self.classes.insert(key, class);
+        class
+    }
+
+    fn read(&mut self, expr: &'a Expr, state: &State) {
         let Some(assigned) = state else { return };
-        let mut reads = Vec::new();
+        let mut reads = std::mem::take(&mut self.reads);
+        reads.clear();
         collect_reads(expr, &mut reads);
-        for name in reads {
-            let unassigned = self.tracked.contains(&name.key) && !assigned.contains(&name.key);
-            if (unassigned || (self.unassignable)(&name.key))
-                && self.report
-                && self.reported.insert(name.key.clone())
-            {
+        for &name in &reads {
+            let (unassigned, report) = match self.class(&name.key) {
+                Class::Tracked(index) => (!assigned.contains(index), !assigned.contains(index)),
+                Class::Unassignable => (false, true),
+                Class::Free => (false, false),
+            };
+            if report && self.reported.insert(name.key.clone()) {
                 let help = if unassigned {
                     format!(
                         "assign `{0}` on every path before this line, or test it first with \
@@ -207,6 +304,7 @@ impl Flow<'_> {
                 });
             }
         }
+        self.reads = reads;
     }
 
     /// The state at the head of a loop entered with `entry`: what may be assigned on entry,
@@ -214,17 +312,25 @@ impl Flow<'_> {
     /// jumps to labels inside the body bring. An over-approximation of the fixpoint, computed
     /// in one walk, so nested loops cost no more than straight code.
     fn loop_head(&self, entry: State, body: &[Stmt]) -> State {
-        let mut head = entry?;
-        head.extend(writes_in(body));
+        let mut head = entry;
+        head.as_ref()?;
+        walk_stmts(body, &mut |stmt| {
+            let effects = effects(&stmt.kind);
+            self.assign(&mut head, effects.writes.iter().map(|name| name.as_ref()));
+            if let StmtKind::For { variable, .. } = &stmt.kind {
+                self.assign(&mut head, variable.name().map(|name| name.key.as_str()));
+            }
+        });
+        let mut head = head?;
         for label in stmt_labels(body) {
             if let Some(jumped) = self.label_in.get(&label.value) {
-                head.extend(jumped.iter().cloned());
+                head.union_with(jumped);
             }
         }
         Some(head)
     }
 
-    fn stmt(&mut self, stmt: &Stmt, state: State) -> State {
+    fn stmt(&mut self, stmt: &'a Stmt, state: State) -> State {
         let state = self.arrive(stmt.label, state);
         match &stmt.kind {
             StmtKind::If {
@@ -284,9 +390,7 @@ impl Flow<'_> {
                     self.read(step, &state);
                 }
                 let mut state = state;
-                if let (Some(set), Some(name)) = (&mut state, variable.name()) {
-                    set.insert(name.key.clone());
-                }
+                self.assign(&mut state, variable.name().map(|name| name.key.as_str()));
                 let head = self.loop_head(state, body);
                 let end_state = self.block(body, head.clone());
                 let end_state = self.arrive(end.label, end_state);
@@ -337,15 +441,14 @@ impl Flow<'_> {
                 if ends {
                     return None;
                 }
-                state.map(|mut set| {
-                    set.extend(effects.writes);
-                    set
-                })
+                let mut state = state;
+                self.assign(&mut state, effects.writes.iter().map(|name| name.as_ref()));
+                state
             }
         }
     }
 
-    fn target_indices(&mut self, target: &Target, state: &State) {
+    fn target_indices(&mut self, target: &'a Target, state: &State) {
         if let TargetKind::Element { indices, .. } = &target.kind {
             for index in indices {
                 self.read(index, state);
@@ -406,12 +509,12 @@ fn indices(target: &Target) -> Vec<&Expr> {
 /// What a one-line statement reads (expressions evaluated, in order) and assigns.
 struct Effects<'a> {
     reads: Vec<&'a Expr>,
-    writes: Vec<String>,
+    writes: Vec<Cow<'a, str>>,
 }
 
 fn effects(kind: &StmtKind) -> Effects<'_> {
     let mut reads: Vec<&Expr> = Vec::new();
-    let mut writes: Vec<String> = Vec::new();
+    let mut writes: Vec<Cow<'_, str>> = Vec::new();
     match kind {
         StmtKind::Assign {
             target: t, value, ..
@@ -420,17 +523,17 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
         | StmtKind::Decompose { target: t, value } => {
             reads.extend(indices(t));
             reads.push(value);
-            writes.extend(t.name().map(|name| name.key.clone()));
+            writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
         }
         StmtKind::Here { target: t } => {
             reads.extend(indices(t));
-            writes.extend(t.name().map(|name| name.key.clone()));
+            writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
         }
         StmtKind::Prompt { text, targets } => {
             reads.extend(text);
             for t in targets {
                 reads.extend(indices(t));
-                writes.extend(t.name().map(|name| name.key.clone()));
+                writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
             }
         }
         StmtKind::Declare { names, .. } => {
@@ -492,11 +595,11 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
                 match &arg.kind {
                     // Passed by reference: the callee may assign it.
                     ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
-                        writes.push(name.key.clone());
+                        writes.push(Cow::from(name.key.as_str()));
                     }
                     ExprKind::Element { array, indices } => {
                         reads.extend(indices);
-                        writes.push(array.key.clone());
+                        writes.push(Cow::from(array.key.as_str()));
                     }
                     _ => reads.push(arg),
                 }
@@ -507,11 +610,11 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             for arg in args.iter().flatten() {
                 match &arg.kind {
                     ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
-                        writes.push(name.key.clone());
+                        writes.push(Cow::from(name.key.as_str()));
                     }
                     ExprKind::Element { array, indices } => {
                         reads.extend(indices);
-                        writes.push(array.key.clone());
+                        writes.push(Cow::from(array.key.as_str()));
                     }
                     _ => reads.push(arg),
                 }
@@ -526,7 +629,7 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             writes.extend(
                 text.split(|c: char| !(c.is_ascii_alphanumeric() || "._$#".contains(c)))
                     .filter(|word| !word.is_empty())
-                    .map(str::to_ascii_lowercase),
+                    .map(|word| Cow::from(word.to_ascii_lowercase())),
             );
         }
         _ => {}
@@ -539,7 +642,7 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
 fn system_effects<'a>(
     system: &'a crate::ast::SystemStmt,
     reads: &mut Vec<&'a Expr>,
-    writes: &mut Vec<String>,
+    writes: &mut Vec<Cow<'a, str>>,
 ) {
     use crate::ast::SystemStmt as S;
     let name_indices = |name: &'a Expr, reads: &mut Vec<&'a Expr>| {
@@ -582,7 +685,7 @@ fn system_effects<'a>(
             reads.extend(mode);
             if let Some(status) = status {
                 reads.extend(indices(status));
-                writes.extend(status.name().map(|name| name.key.clone()));
+                writes.extend(status.name().map(|name| Cow::from(name.key.as_str())));
             }
         }
         S::Brake | S::EStop => {}
@@ -593,16 +696,25 @@ fn system_effects<'a>(
 mod tests {
     use super::*;
 
-    fn set(names: &[&str]) -> State {
-        Some(names.iter().map(|name| name.to_string()).collect())
+    /// A state of 130 tracked variables (three words) holding `members`.
+    fn set(members: &[usize]) -> State {
+        let mut bits = Bits::empty(130);
+        for &index in members {
+            bits.insert(index);
+        }
+        Some(bits)
     }
 
     #[test]
     fn join_is_union_and_unreachable_is_its_identity() {
-        assert_eq!(join(None, &set(&["a"])), set(&["a"]));
-        assert_eq!(join(set(&["a"]), &None), set(&["a"]));
-        assert_eq!(join(set(&["a"]), &set(&["b"])), set(&["a", "b"]));
+        assert_eq!(join(None, &set(&[1])), set(&[1]));
+        assert_eq!(join(set(&[1]), &None), set(&[1]));
+        assert_eq!(join(set(&[1, 64]), &set(&[129])), set(&[1, 64, 129]));
         assert_eq!(join(None, &None), None);
+        let mut bits = set(&[0, 127]).unwrap();
+        assert!(!bits.union_with(&set(&[127]).unwrap()), "nothing new");
+        assert!(bits.union_with(&set(&[128]).unwrap()));
+        assert!(bits.contains(128) && bits.contains(0) && !bits.contains(63));
     }
 
     #[test]
