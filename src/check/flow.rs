@@ -677,10 +677,12 @@ fn system_effects<'a>(
                 None => false,
             };
             match lun.as_ref().map(|l| &l.kind) {
-                Some(ExprKind::Variable(name)) if may_allocate => writes.push(name.key.clone()),
+                Some(ExprKind::Variable(name)) if may_allocate => {
+                    writes.push(Cow::from(name.key.as_str()))
+                }
                 Some(ExprKind::Element { array, indices }) if may_allocate => {
                     reads.extend(indices);
-                    writes.push(array.key.clone());
+                    writes.push(Cow::from(array.key.as_str()));
                 }
                 _ => reads.extend(lun),
             }
@@ -712,7 +714,7 @@ fn system_effects<'a>(
 
 /// What an I/O statement reads and assigns: READ assigns its variables (and a TCP server's
 /// handle variable, the record operand), FCMND its reply.
-fn io_effects<'a>(io: &'a IoStmt, reads: &mut Vec<&'a Expr>, writes: &mut Vec<String>) {
+fn io_effects<'a>(io: &'a IoStmt, reads: &mut Vec<&'a Expr>, writes: &mut Vec<Cow<'a, str>>) {
     match io {
         IoStmt::Open {
             lun,
@@ -745,7 +747,7 @@ fn io_effects<'a>(io: &'a IoStmt, reads: &mut Vec<&'a Expr>, writes: &mut Vec<St
             reads.extend(out);
             if let Some(reply) = reply {
                 reads.extend(indices(reply));
-                writes.extend(reply.name().map(|name| name.key.clone()));
+                writes.extend(reply.name().map(|name| Cow::from(name.key.as_str())));
             }
         }
         IoStmt::Delete { lun, object } => reads.extend([lun, object]),
@@ -758,16 +760,16 @@ fn io_effects<'a>(io: &'a IoStmt, reads: &mut Vec<&'a Expr>, writes: &mut Vec<St
             reads.push(lun);
             reads.extend(mode);
             match record.as_ref().map(|r| &r.kind) {
-                Some(ExprKind::Variable(name)) => writes.push(name.key.clone()),
+                Some(ExprKind::Variable(name)) => writes.push(Cow::from(name.key.as_str())),
                 Some(ExprKind::Element { array, indices }) => {
                     reads.extend(indices);
-                    writes.push(array.key.clone());
+                    writes.push(Cow::from(array.key.as_str()));
                 }
                 _ => reads.extend(record),
             }
             for t in targets {
                 reads.extend(indices(t));
-                writes.extend(t.name().map(|name| name.key.clone()));
+                writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
             }
         }
         IoStmt::Write {
