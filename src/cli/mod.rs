@@ -16,6 +16,7 @@ mod files;
 mod fk;
 mod fmt;
 mod ik;
+mod io_args;
 mod lsp;
 pub mod output;
 mod pendant;

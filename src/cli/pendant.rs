@@ -46,6 +46,8 @@ pub struct Args {
     /// Control period, seconds
     #[arg(long, default_value_t = 0.004)]
     pub dt: f64,
+    #[command(flatten)]
+    pub io: super::io_args::IoArgs,
 }
 
 /// Output buffers of a session, written atomically at its end.
@@ -189,7 +191,7 @@ fn open(args: &Args) -> Result<Pendant, Status> {
         ..PendantOptions::default()
     };
     options.engine.controller.plan.dt = args.dt;
-    Pendant::new(robot, cell, options, source.as_deref()).map_err(|parse| {
+    let mut pendant = Pendant::new(robot, cell, options, source.as_deref()).map_err(|parse| {
         let name = args
             .file
             .as_ref()
@@ -202,10 +204,18 @@ fn open(args: &Args) -> Result<Pendant, Status> {
             crate::diagnostic::render_file_diagnostics(&name, &text, &parse.diagnostics, color)
         );
         Status::BadInput
-    })
+    })?;
+    // COMP mode runs the taught program, which may open TCP units and disk files.
+    pendant.engine.set_io(args.io.system(args.file.as_deref()));
+    Ok(pendant)
 }
 
 fn headless(mut pendant: Pendant, script: &str, json: bool, outputs: Outputs) -> Status {
+    // The script's waits are simulated time; a TCP unit's client is not.
+    let dt = pendant.engine.controller().dt();
+    pendant
+        .engine
+        .set_period_hook(Some(super::io_args::network_pacing(dt)));
     let (name, text) = if script == "-" {
         // Standard input is read up to the cap of a file, as any input.
         let mut bytes = Vec::new();

@@ -1,23 +1,25 @@
 //! `rpl run FILE... [--program P] [--robot R] [--cell C] [--trace T.csv] [--events E.jsonl]
-//! [--dt S] [--servo ideal|pid] [--max-steps N]`: loads every module into one program memory (as the V+
-//! monitor's LOAD does), runs a program on the simulated arm in its cell
-//! (`crate::cell::resolve_program_cell`: the first FILE's sibling NAME.cell.toml, else
+//! [--dt S] [--servo ideal|pid] [--max-steps N] [I/O options]`: loads every module into one
+//! program memory (as the V+ monitor's LOAD does), runs a program on the simulated arm in its
+//! cell (`crate::cell::resolve_program_cell`: the first FILE's sibling NAME.cell.toml, else
 //! `--cell`, else `empty`), prints its TYPE output and a one-line summary that names the cell.
 //! A program with a syntax error is reported and kept as not executable; the others run. Exit
 //! status 0 when the run ends normally, 1 on a runtime error, 2 for bad usage or a file
-//! (module, robot, cell) that does not load, a program to run that is not executable, or a
-//! trace or events file that cannot be written (refused before the run: an input, the other
-//! output, read-only, no such directory; or failed after it).
+//! (module, robot, cell, `--replay-io` record) that does not load, a program to run that is
+//! not executable, or a trace, events or `--record-io` file that cannot be written (refused
+//! before the run: an input, another output, read-only, no such directory; or failed after it).
 
+use std::cell::RefCell;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
+use std::rc::Rc;
 
 use super::{Status, eprint_diagnostic, files};
 use crate::cell::{program_cell_choice, resolve_program_cell};
-use crate::fsutil::{InputFile, OutputFile};
+use crate::fsutil::{InputFile, InputKind, OutputFile, read_text};
 use crate::interp::{EngineOptions, Finish, Host, ModuleText, RunOutcome, load_modules};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
-use crate::sim::{EventFile, ServoMode, SharedBuffer, TraceFile, TraceSink};
+use crate::sim::{EventFile, Pacer, ServoMode, SharedBuffer, TraceFile, TraceSink};
 
 /// Steps a run may take before it is stopped as runaway (`rpl::runtime::step_budget`), unless
 /// `--max-steps` says otherwise.
@@ -59,6 +61,21 @@ pub struct Args {
     /// an endless loop, or a WAIT that never ends
     #[arg(long, value_name = "N", default_value_t = STEP_BUDGET, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: u64,
+    #[command(flatten)]
+    pub io: super::io_args::IoArgs,
+    /// Pace the control period to the wall clock (sleep to each period's deadline; overruns
+    /// counted and reported). On by itself while a TCP unit is open; without network units a
+    /// run goes as fast as it can
+    #[arg(long)]
+    pub realtime: bool,
+    /// Write every byte each logical unit received and sent, with the simulated time (JSON
+    /// Lines; see the README)
+    #[arg(long, value_name = "FILE", conflicts_with = "replay_io")]
+    pub record_io: Option<PathBuf>,
+    /// Run against a record of --record-io instead of sockets and files: the program gets the
+    /// recorded data at the recorded times, deterministically
+    #[arg(long, value_name = "FILE")]
+    pub replay_io: Option<PathBuf>,
 }
 
 /// `--servo`.
@@ -126,7 +143,18 @@ pub fn run(args: Args) -> Status {
     let mut inputs: Vec<InputFile> = files.iter().map(|f| InputFile::new("program", f)).collect();
     inputs.extend(files::robot_input(&args.robot));
     inputs.extend(files::cell_input(&cell_spec));
-    if let Err(status) = files::check(&inputs, &outputs) {
+    inputs.extend(
+        args.replay_io
+            .as_ref()
+            .map(|path| InputFile::new("I/O record", path)),
+    );
+    // The I/O record is written like the trace and the events, but never to standard output.
+    let record_output = args
+        .record_io
+        .as_ref()
+        .map(|path| OutputFile::new("I/O record", path));
+    let every_output: Vec<OutputFile> = outputs.iter().chain(&record_output).cloned().collect();
+    if let Err(status) = files::check(&inputs, &every_output) {
         return status;
     }
     let to_stderr = outputs.iter().any(OutputFile::is_stdout);
@@ -173,6 +201,34 @@ pub fn run(args: Args) -> Status {
         not_executable.extend(module.not_executable.iter().cloned());
     }
     engine.controller_mut().set_cell(cell);
+    let mut io_options = args.io.options(files.first().map(PathBuf::as_path));
+    io_options.record = args.record_io.is_some();
+    if let Some(path) = &args.replay_io {
+        let text = match read_text(path, "I/O record", InputKind::Data) {
+            Ok(text) => text,
+            Err(err) => return files::report(&err),
+        };
+        match super::io_args::parse_replay(path, &text, args.dt) {
+            Ok(replay) => io_options.replay = Some(replay),
+            Err(message) => {
+                eprintln!("rpl run: --replay-io {message}");
+                return Status::BadInput;
+            }
+        }
+    }
+    engine.set_io(crate::io::IoSystem::new(io_options));
+    // Real-time pacing: with --realtime always, else while a TCP unit is open.
+    let pacer = Rc::new(RefCell::new(Pacer::new(args.dt)));
+    let realtime = args.realtime;
+    let hook_pacer = pacer.clone();
+    engine.set_period_hook(Some(Box::new(move |tick, network| {
+        let mut pacer = hook_pacer.borrow_mut();
+        if realtime || network {
+            pacer.pace(tick);
+        } else {
+            pacer.suspend();
+        }
+    })));
     let servo = match args.servo {
         ServoArg::Ideal => ServoMode::Ideal,
         ServoArg::Pid => ServoMode::Pid,
@@ -240,6 +296,15 @@ pub fn run(args: Args) -> Status {
     };
     let output = engine.controller_mut().finish_output();
     let mut status = Status::Success;
+    if let Some(left) = engine.io().replay_remaining()
+        && left > 0
+        && matches!(outcome, RunOutcome::Finished(_))
+    {
+        eprintln!(
+            "rpl run: the replay diverged: the record holds {left} more I/O operation(s) than the program did"
+        );
+        status = Status::Failed;
+    }
     let ending = match &outcome {
         RunOutcome::Finished(Finish::End) => "finished",
         RunOutcome::Finished(Finish::Stop) => "stopped (STOP)",
@@ -268,11 +333,30 @@ pub fn run(args: Args) -> Status {
             status = files::report(&err);
         }
     }
+    if let Some(output) = &record_output
+        && let Some(bytes) = engine.io_record()
+        && let Err(err) = crate::fsutil::write(output, &bytes)
+    {
+        status = files::report(&err);
+    }
     let controller = engine.controller();
+    let paced = pacer.borrow().report();
+    let pacing = if paced.periods > 0 {
+        format!(
+            "; real time: {} periods, {} overrun{}, late p99 {} ms, max {} ms",
+            paced.periods,
+            paced.overruns,
+            if paced.overruns == 1 { "" } else { "s" },
+            crate::numtext::Fixed(paced.p99_late_ms, 2),
+            crate::numtext::Fixed(paced.max_late_ms, 2)
+        )
+    } else {
+        String::new()
+    };
     say(
         to_stderr,
         format_args!(
-            "{ending}: {} s simulated, {} motion{}, tool path {} mm; cell {cell_choice}\n",
+            "{ending}: {} s simulated, {} motion{}, tool path {} mm; cell {cell_choice}{pacing}\n",
             crate::numtext::Fixed(controller.time(), 3),
             controller.motions(),
             if controller.motions() == 1 { "" } else { "s" },

@@ -14,6 +14,7 @@
 
 mod data;
 mod expr;
+mod io;
 mod stmt;
 mod system;
 

@@ -132,6 +132,9 @@ pub(crate) enum Wait {
     },
     /// ATTACH of the robot another task holds: until it is free.
     Attach,
+    /// A logical unit's pending operation: a client connecting (FOPEN), a WRITE the peer has
+    /// not taken yet.
+    Io { lun: i64 },
     /// GRASP: the jaws, then the check.
     Grasp {
         minimum: f64,
@@ -223,6 +226,11 @@ pub struct Engine {
     pub(crate) robot_owner: Option<usize>,
     /// The task scheduler's state.
     pub(crate) scheduler: crate::interp::tasks::Scheduler,
+    /// The logical units, with the sockets and files behind them.
+    pub(crate) io: crate::io::IoSystem,
+    /// Called after every control period a statement waits: the period count and whether a
+    /// network unit is open (a front-end's real-time pacing).
+    pub(crate) period_hook: Option<Box<dyn FnMut(u64, bool)>>,
 }
 
 /// Tasks 0..27, as a V+ controller with the V+ Extensions has (V+ Language User's Guide,
@@ -282,6 +290,8 @@ impl Engine {
             tasks: crate::interp::tasks::new_slots(),
             robot_owner: Some(0),
             scheduler: Default::default(),
+            io: crate::io::IoSystem::default(),
+            period_hook: None,
         };
         engine.add_module(module, source, file_name, &[]);
         engine
@@ -304,6 +314,29 @@ impl Engine {
             .iter()
             .map(|key| self.programs[key].name.clone())
             .collect()
+    }
+
+    /// The logical units and devices (TCP, disk).
+    pub fn io(&self) -> &crate::io::IoSystem {
+        &self.io
+    }
+
+    /// Replaces the I/O system (its settings: listen address, sandbox, record, replay).
+    /// Units attached to the old one are closed.
+    pub fn set_io(&mut self, io: crate::io::IoSystem) {
+        self.io = io;
+    }
+
+    /// Sets the function called after every control period the program waits, with the
+    /// period count and whether a TCP unit is open: where `rpl run --realtime` paces the
+    /// simulation to the wall clock (the engine itself never reads a clock).
+    pub fn set_period_hook(&mut self, hook: Option<Box<dyn FnMut(u64, bool)>>) {
+        self.period_hook = hook;
+    }
+
+    /// The I/O system's record so far (`--record-io`), `None` when not recording.
+    pub fn io_record(&self) -> Option<Vec<u8>> {
+        self.io.record_bytes(self.controller.dt())
     }
 
     /// The controller (arm, gripper, signals, clock).
@@ -353,6 +386,13 @@ impl Engine {
     /// on its path (ramped within the joints' limits; never faster than that motion's plan).
     pub fn set_monitor_speed(&mut self, percent: f64) {
         self.controller.settings_mut().monitor_speed = percent.clamp(1.0, 100.0);
+    }
+
+    /// The name of the module (its file) the current task's program belongs to.
+    pub fn current_module_name(&self) -> Option<String> {
+        self.frames
+            .last()
+            .map(|f| f.program.source.name().to_string())
     }
 
     /// The 1-based source line the program is at, if it is running.
@@ -407,6 +447,8 @@ impl Engine {
             );
         }
         self.frames.clear();
+        // V+: EXECUTE detaches every logical unit but the robot.
+        self.detach_task_units();
         self.frames.push(Frame {
             for_state: vec![(0.0, 0.0); compiled.for_slots],
             program: compiled,
@@ -584,6 +626,10 @@ impl Engine {
                     // taken below, at once, not when the motion has ended.
                     self.tick(instr.line);
                     Ok(Flow::Stay)
+                } else if self.io.has_units() && !self.getc_ready(instr) {
+                    // A GETC that waits for a byte holds its whole statement.
+                    self.tick(instr.line);
+                    Ok(Flow::Stay)
                 } else {
                     self.execute(instr, &program, host)
                 }
@@ -693,6 +739,7 @@ impl Engine {
             return false;
         }
         self.controller.tick(line);
+        self.after_controller_tick();
         true
     }
 
@@ -751,6 +798,7 @@ impl Engine {
                 }
                 if self.frames.is_empty() {
                     self.state = RunState::Finished(Finish::End);
+                    self.detach_task_units();
                     return StepOutcome::Finished(Finish::End);
                 }
             }
@@ -761,11 +809,13 @@ impl Engine {
             }
             Flow::Stop => {
                 self.frames.clear();
+                self.detach_task_units();
                 self.state = RunState::Finished(Finish::Stop);
                 return StepOutcome::Finished(Finish::Stop);
             }
             Flow::Halt => {
                 self.frames.clear();
+                self.detach_task_units();
                 self.state = RunState::Finished(Finish::Halt);
                 return StepOutcome::Finished(Finish::Halt);
             }

@@ -3,6 +3,7 @@
 
 mod controller_state;
 mod eval;
+mod io;
 mod motion;
 mod special;
 pub(crate) mod system;
@@ -449,6 +450,7 @@ impl Engine {
                 stmt.span,
             )),
             StmtKind::System(system) => self.system_statement(system, stmt, line, host),
+            StmtKind::Io(io) => self.io_statement(io, line, host),
             StmtKind::Return => Ok(Flow::Return),
             StmtKind::Type { items } => {
                 let (text, newline) = self.type_text(items)?;

@@ -57,6 +57,7 @@ impl Engine {
                     Ok(Flow::Wait(Wait::Delay { until_tick }))
                 }
             }
+            Wait::Io { lun } => self.continue_io(lun, line),
             Wait::Gripper { until_tick } => {
                 if !self.controller.gripper().is_moving() && self.controller.ticks() >= until_tick {
                     return Ok(Flow::Next);

@@ -14,6 +14,10 @@ use crate::interp::scope::{Binding, Var, new_var};
 use crate::interp::tasks::{TaskState, TaskStatus};
 use crate::interp::value::Value;
 
+fn expr_span(expr: Option<&Expr>) -> Span {
+    expr.map_or(Span::at(0), |e| e.span)
+}
+
 /// The V+ code IOSTAT reports when the robot is attached to another task.
 const ROBOT_ALREADY_ATTACHED: i32 = -602;
 
@@ -204,7 +208,8 @@ impl Engine {
         info.yielded = false;
         info.out_of_slice = false;
         info.after_tick = false;
-        info.attached.clear();
+        // EXECUTE detaches every logical unit of the task but the robot.
+        self.detach_units_of(task);
         let frame = start_frame(&compiled, key, values, step);
         self.tasks[task].parked = TaskState {
             frames: vec![frame],
@@ -254,7 +259,7 @@ impl Engine {
             return Ok(Flow::Next);
         }
         self.tasks[task].parked = TaskState::default();
-        self.tasks[task].info.attached.clear();
+        self.detach_units_of(task);
         if task != 0 && self.robot_owner == Some(task) {
             self.robot_owner = None;
         }
@@ -306,6 +311,11 @@ impl Engine {
         mode: Option<&Expr>,
         device: Option<&Expr>,
     ) -> Result<Flow, RuntimeError> {
+        // A logical unit other than the robot's, or one the controller allocates (mode bit
+        // 3): the I/O system's.
+        if let Some(flow) = self.attach_unit(lun, mode, device)? {
+            return Ok(flow);
+        }
         let lun = match lun {
             Some(expr) => self.whole(expr, "ATTACH logical unit")?,
             None => 0,
@@ -365,6 +375,7 @@ impl Engine {
     }
 
     fn detach(&mut self, lun: Option<&Expr>) -> Result<Flow, RuntimeError> {
+        let lun_expr = lun;
         let lun = match lun {
             Some(expr) => self.whole(expr, "DETACH logical unit")?,
             None => 0,
@@ -376,7 +387,7 @@ impl Engine {
                 self.robot_owner = None;
             }
         } else {
-            self.tasks[task].info.attached.remove(&lun);
+            return self.detach_unit(lun, expr_span(lun_expr));
         }
         Ok(Flow::Next)
     }
