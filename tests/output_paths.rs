@@ -560,3 +560,84 @@ fn a_file_behind_dev_stderr_is_written_through_not_replaced() {
     let text = fs::read_to_string(&log).unwrap();
     assert!(text.contains("\"kind\":\"type\""), "{text}");
 }
+
+/// `--record-io` is an output like `--trace`: onto the program, onto the trace (spelled
+/// differently) or read-only, it is refused before the run, exit status 2, nothing written.
+#[test]
+fn an_io_record_is_checked_with_the_other_outputs() {
+    let dir = scratch("record-io");
+    let program = program_in(&dir);
+    let trace = dir.join("t.csv");
+    let trace_again = dir.join(".").join("t.csv");
+    for extra in [
+        vec!["--record-io", s(&program)],
+        vec!["--record-io", s(&trace), "--trace", s(&trace_again)],
+    ] {
+        let mut args = vec!["run", s(&program)];
+        args.extend(extra);
+        let out = rpl(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("rpl::file::same_file"),
+            "{}",
+            stderr(&out)
+        );
+        assert!(stderr(&out).contains("the I/O record"), "{}", stderr(&out));
+        assert!(!stdout(&out).contains("ran"), "{}", stdout(&out));
+        assert_eq!(fs::read_to_string(&program).unwrap(), PROGRAM);
+        assert!(!trace.exists());
+    }
+    let record = dir.join("r.jsonl");
+    fs::write(&record, "keep me\n").unwrap();
+    fs::set_permissions(&record, fs::Permissions::from_mode(0o444)).unwrap();
+    let out = rpl(&["run", s(&program), "--record-io", s(&record)]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("rpl::file::read_only"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!stdout(&out).contains("ran"), "{}", stdout(&out));
+    assert_eq!(fs::read_to_string(&record).unwrap(), "keep me\n");
+}
+
+/// `--replay-io`'s record is an input: a trace onto it is refused, and it is read as every
+/// input is (a byte order mark at its start is not part of its first line).
+#[test]
+fn a_replayed_record_is_an_input() {
+    let dir = scratch("replay-io");
+    let program = program_in(&dir);
+    let record = dir.join("r.jsonl");
+    let out = rpl(&["run", s(&program), "--record-io", s(&record)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let recorded = fs::read_to_string(&record).unwrap();
+    assert!(recorded.starts_with("{\"rpl_io\":1"), "{recorded}");
+    let out = rpl(&[
+        "run",
+        s(&program),
+        "--replay-io",
+        s(&record),
+        "--trace",
+        s(&record),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("rpl::file::same_file"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(fs::read_to_string(&record).unwrap(), recorded);
+    let with_bom = dir.join("bom.jsonl");
+    fs::write(&with_bom, format!("\u{feff}{recorded}")).unwrap();
+    let trace = dir.join("t.csv");
+    let out = rpl(&[
+        "run",
+        s(&program),
+        "--replay-io",
+        s(&with_bom),
+        "--trace",
+        s(&trace),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout(&out).contains("ran"), "{}", stdout(&out));
+}
