@@ -370,10 +370,10 @@ impl Replayer {
             && front.text.as_deref() != Some(text)
         {
             return Err(format!(
-                "{}: the record has {:?}, the program gives {:?}",
+                "{}: the record has {}, the program gives {}",
                 wanted(front),
-                front.text.as_deref().unwrap_or(""),
-                text
+                json_string(front.text.as_deref().unwrap_or("")),
+                json_string(text)
             ));
         }
         if let Some(data) = request.data
@@ -387,11 +387,13 @@ impl Replayer {
             ));
         }
         if request.code.is_some() && front.code != request.code {
+            // A number, or "none" where the record holds none.
+            let number = |code: Option<i64>| code.map_or("none".to_string(), |c| c.to_string());
             return Err(format!(
-                "{}: the record has {:?}, the program gives {:?}",
+                "{}: the record has {}, the program gives {}",
                 wanted(front),
-                front.code,
-                request.code
+                number(front.code),
+                number(request.code)
             ));
         }
         let repeating = front.repeat > 1;
