@@ -5,7 +5,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use rpl::lexer::Kw;
-use rpl::parser::{Builtin, UNSUPPORTED_STATEMENTS};
+use rpl::parser::{Builtin, MODE_STATEMENTS, UNSUPPORTED_STATEMENTS};
 
 struct Grammar {
     /// Rule name -> right-hand side.
@@ -137,7 +137,7 @@ fn every_keyword_and_built_in_of_the_parser_is_in_the_grammar() {
             builtin.name()
         );
     }
-    for word in UNSUPPORTED_STATEMENTS {
+    for word in UNSUPPORTED_STATEMENTS.iter().chain(MODE_STATEMENTS) {
         assert!(
             grammar.terminals.contains(*word),
             "V+ statement {word} missing from the grammar"
@@ -177,6 +177,7 @@ fn every_word_in_the_grammar_is_known_to_the_parser() {
         let known = Kw::from_word(terminal).is_some()
             || Builtin::lookup(terminal).is_some()
             || UNSUPPORTED_STATEMENTS.contains(&terminal.as_str())
+            || MODE_STATEMENTS.contains(&terminal.as_str())
             || soft_words.contains(&terminal.as_str())
             || directives.contains(&terminal.as_str());
         assert!(

@@ -261,8 +261,20 @@ pub enum StmtKind {
     Tool { location: Expr },
     /// `BASE dx, dy, dz, rz` (any omitted) or `BASE loc` (one operand).
     Base { args: Vec<Option<Expr>> },
-    /// `COARSE [ALWAYS]` (`fine` false) / `FINE [ALWAYS]`.
-    Tolerance { fine: bool, always: bool },
+    /// `COARSE [tolerance] [ALWAYS]` (`fine` false) / `FINE [tolerance] [ALWAYS]`; the
+    /// tolerance is a percentage of the standard one.
+    Tolerance {
+        fine: bool,
+        always: bool,
+        tolerance: Option<Expr>,
+    },
+    /// `CPON`, `CPOFF`, `NULL`, `NONULL` `[ALWAYS]` (V+): continuous path and servo nulling
+    /// for the next motion, or with ALWAYS every one.
+    MotionMode { mode: MotionMode, always: bool },
+    /// `ENABLE switch, ...` (`enable` true) / `DISABLE switch, ...`: V+ system switches.
+    Switch { enable: bool, switches: Vec<Name> },
+    /// `BRAKE`: stop the motion in progress now (the program does not wait).
+    Brake,
 
     // ---- gripper ----
     /// `OPEN [w]`, `CLOSE [w]`, `OPENI [w]`, `CLOSEI [w]`, `RELAX`, `RELAXI`.
@@ -369,6 +381,31 @@ pub enum StmtKind {
     /// A line (or the opening line of a block) that could not be parsed; the error was
     /// reported. `body` keeps the statements of a broken block so they are not lost.
     Error { body: Vec<Stmt> },
+}
+
+/// What `CPON`, `CPOFF`, `NULL` and `NONULL` set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MotionMode {
+    /// `CPON`: the motion may blend into the next (continuous path).
+    CpOn,
+    /// `CPOFF`: the motion ends at rest.
+    CpOff,
+    /// `NULL`: at rest, wait for the servos to settle (within FINE or COARSE).
+    Null,
+    /// `NONULL`: do not wait for them.
+    NoNull,
+}
+
+impl MotionMode {
+    /// The statement word.
+    pub fn word(self) -> &'static str {
+        match self {
+            MotionMode::CpOn => "CPON",
+            MotionMode::CpOff => "CPOFF",
+            MotionMode::Null => "NULL",
+            MotionMode::NoNull => "NONULL",
+        }
+    }
 }
 
 impl Stmt {

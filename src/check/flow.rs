@@ -376,6 +376,11 @@ fn collect_reads<'a>(expr: &'a Expr, reads: &mut Vec<&'a Name>) {
                 }
             }
         }
+        // SWITCH(name) names a system switch, not a variable.
+        ExprKind::Call {
+            builtin: Some(Builtin::Switch),
+            ..
+        } => {}
         // One level at a time, so that a DEFINED inside is handled by the arm above.
         _ => direct_children(expr)
             .into_iter()
@@ -479,6 +484,10 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             reads.extend(priority);
         }
         StmtKind::Ignore { signal } => reads.push(signal),
+        StmtKind::Tolerance {
+            tolerance: Some(tolerance),
+            ..
+        } => reads.push(tolerance),
         StmtKind::Lock { priority } => reads.push(priority),
         StmtKind::Call { args, .. } => {
             for arg in args.iter().flatten() {

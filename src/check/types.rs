@@ -186,7 +186,7 @@ fn argument_want(builtin: Builtin, index: usize) -> Option<Want> {
         Dx | Dy | Dz | Distance => Some(Want::Location),
         Len | Val => Some(Want::Str),
         Mid => Some(if index == 0 { Want::Str } else { Want::Real }),
-        Defined | Encode => None,
+        Defined | Encode | Switch => None,
         _ => Some(Want::Real),
     }
 }

@@ -267,14 +267,35 @@ fn simple_stmt(kind: &StmtKind) -> String {
         .to_string(),
         StmtKind::Tool { location } => format!("TOOL {}", expr(location)),
         StmtKind::Base { args } => keyword_then("BASE", optional_list(args)),
-        StmtKind::Tolerance { fine, always } => {
-            let word = if *fine { "FINE" } else { "COARSE" };
+        StmtKind::Tolerance {
+            fine,
+            always,
+            tolerance,
+        } => {
+            let word = optional(if *fine { "FINE" } else { "COARSE" }, tolerance);
             if *always {
                 format!("{word} ALWAYS")
             } else {
-                word.to_string()
+                word
             }
         }
+        StmtKind::MotionMode { mode, always } => {
+            if *always {
+                format!("{} ALWAYS", mode.word())
+            } else {
+                mode.word().to_string()
+            }
+        }
+        StmtKind::Switch { enable, switches } => {
+            // System switch names, upper case as V+ prints them (`ENABLE CP`).
+            let names: Vec<String> = switches
+                .iter()
+                .map(|n| n.text.to_ascii_uppercase())
+                .collect();
+            let word = if *enable { "ENABLE" } else { "DISABLE" };
+            format!("{word} {}", names.join(", "))
+        }
+        StmtKind::Brake => "BRAKE".to_string(),
         StmtKind::Gripper { op, width } => {
             let word = match op {
                 GripperOp::Open => "OPEN",

@@ -116,6 +116,9 @@ pub(crate) enum Flow {
 pub(crate) enum Wait {
     /// The motion in progress (after an UNTIL fired, or BREAK-like statements).
     Motion,
+    /// A motion statement whose motion is queued to blend out of the one in progress
+    /// (continuous path): until the controller has started motion number `id`.
+    Queued { id: u64, span: Span },
     /// A guarded motion: stop when `condition` holds.
     Guard { condition: crate::ast::Expr },
     /// DELAY: until the controller has run `until_tick` control periods. An end time rather
@@ -200,6 +203,19 @@ pub struct Engine {
     immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
+    /// A motion statement reached while the arm moved whose blend could not be planned: its
+    /// place (call depth, program counter) and evaluated motion, started when the arm stops
+    /// (so that its operands are evaluated once).
+    pub(crate) held_motion: Option<HeldMotion>,
+}
+
+/// See [`Engine::held_motion`].
+#[derive(Debug, Clone)]
+pub(crate) struct HeldMotion {
+    pub at: (usize, usize),
+    pub kind: crate::trajectory::MotionKind,
+    pub speed: Option<crate::trajectory::SpeedSetting>,
+    pub blame: Span,
 }
 
 impl Engine {
@@ -255,6 +271,7 @@ impl Engine {
             failed_frames: Vec::new(),
             immediate_base: None,
             type_pending: String::new(),
+            held_motion: None,
         }
     }
 
@@ -380,6 +397,9 @@ impl Engine {
         let settings = self.controller.settings_mut();
         settings.speed_always = crate::trajectory::SpeedSetting::default();
         settings.speed_once = None;
+        // And `FINE 100 ALWAYS`, `CPON ALWAYS`, `NULL ALWAYS` (V+).
+        settings.reset_motion_modes();
+        self.held_motion = None;
         self.controller.write_sample(0);
         Ok(())
     }
@@ -487,12 +507,19 @@ impl Engine {
         let result = match self.wait.take() {
             Some(wait) => self.continue_wait(wait, instr, &program),
             None => {
-                if self.needs_idle_arm(instr) && self.controller.is_busy() {
+                if self.needs_idle_arm(instr) && self.controller.is_busy() && !self.may_blend(instr)
+                {
                     self.tick(instr.line);
                     return self.after_waiting_period(instr);
                 }
                 self.execute(instr, &program, host)
             }
+        };
+        // A queued motion that had to start from rest (after BRAKE) and could not be planned
+        // there fails the program at its statement.
+        let result = match self.controller.take_queued_failure() {
+            Some((_, err)) => Err(RuntimeError::new(err, self.motion_span)),
+            None => result,
         };
         let result = match self.controller.take_collision() {
             Some(hit) => Err(RuntimeError::new(
@@ -647,7 +674,33 @@ impl Engine {
             .map_or(Span::at(0), |i| i.span)
     }
 
-    /// Instructions that wait for the motion in progress (and the jaws) before acting.
+    /// Whether the motion statement `instr`, reached while the arm moves, is to be planned
+    /// as a continuous-path blend out of the motion in progress (once: a blend that could not
+    /// be planned leaves the statement waiting for the arm to stop). A guarded motion never
+    /// blends (the program waits in it).
+    fn may_blend(&self, instr: &Instr) -> bool {
+        let Op::Stmt(stmt) = &instr.op else {
+            return false;
+        };
+        let StmtKind::Motion { until: None, .. } = &stmt.kind else {
+            return false;
+        };
+        let held_here = self
+            .held_motion
+            .as_ref()
+            .is_some_and(|held| held.at == self.position());
+        !held_here && self.controller.can_queue()
+    }
+
+    /// The current statement's place: call depth and program counter.
+    pub(crate) fn position(&self) -> (usize, usize) {
+        (self.frames.len(), self.frames.last().map_or(0, |f| f.pc))
+    }
+
+    /// Instructions that wait for the motion in progress (and the jaws) before acting: the
+    /// V+ statements that break continuous path, and a motion that cannot blend. WAIT does not
+    /// (V+: its condition is tested while the arm moves; the arm stops if the next motion does
+    /// not come in time).
     fn needs_idle_arm(&self, instr: &Instr) -> bool {
         match &instr.op {
             Op::Stmt(stmt) => {
@@ -656,8 +709,11 @@ impl Engine {
                     StmtKind::Motion { .. }
                         | StmtKind::Break
                         | StmtKind::Delay { .. }
-                        | StmtKind::Wait { .. }
                         | StmtKind::Grasp { .. }
+                        | StmtKind::MotionMode {
+                            mode: crate::ast::MotionMode::CpOff,
+                            ..
+                        }
                         | StmtKind::Tool { .. }
                         | StmtKind::Base { .. }
                         | StmtKind::Stop
@@ -668,6 +724,8 @@ impl Engine {
                     StmtKind::Gripper { op, .. } if matches!(op,
                         crate::ast::GripperOp::OpenI | crate::ast::GripperOp::CloseI | crate::ast::GripperOp::RelaxI)
                 ) || (matches!(stmt.kind, StmtKind::Return) && self.frames.len() == 1)
+                    || matches!(&stmt.kind, StmtKind::Unsupported { keyword, text }
+                        if keyword.key == "detach" && detaches_the_robot(text))
             }
             Op::End => self.frames.len() == 1,
             _ => false,
@@ -917,4 +975,13 @@ impl Engine {
     ) -> Result<Value, RuntimeError> {
         self.eval(expr).map_err(|err| self.locate(err))
     }
+}
+
+/// `DETACH` with no logical unit or unit 0 (the robot): V+ waits for the motion to stop.
+fn detaches_the_robot(operands: &str) -> bool {
+    let unit: String = operands
+        .chars()
+        .filter(|c| !c.is_whitespace() && !matches!(c, '(' | ')'))
+        .collect();
+    unit.is_empty() || unit == "0"
 }

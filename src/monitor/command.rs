@@ -161,13 +161,13 @@ pub const COMMANDS: &[(Command, &str, &str, &str)] = &[
     (
         Command::Enable,
         "ENABLE",
-        "ENABLE POWER | DRY.RUN",
+        "ENABLE POWER | DRY.RUN | CP",
         "turn a switch on",
     ),
     (
         Command::Disable,
         "DISABLE",
-        "DISABLE POWER | DRY.RUN",
+        "DISABLE POWER | DRY.RUN | CP",
         "turn a switch off",
     ),
     (
@@ -186,7 +186,7 @@ pub const COMMANDS: &[(Command, &str, &str, &str)] = &[
 ];
 
 /// The switches of ENABLE and DISABLE.
-pub const SWITCHES: &[&str] = &["POWER", "DRY.RUN"];
+pub const SWITCHES: &[&str] = &["POWER", "DRY.RUN", "CP"];
 
 /// The word of a command.
 pub fn word(command: Command) -> &'static str {

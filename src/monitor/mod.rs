@@ -157,6 +157,11 @@ impl Session {
         &self.engine
     }
 
+    /// The engine, to attach trace and event sinks or put the arm in a cell.
+    pub fn engine_mut(&mut self) -> &mut Engine {
+        &mut self.engine
+    }
+
     /// The prompt V+ shows now: `.` idle, `*` while a program executes; while a program is
     /// being entered, the number of the next step and `?`; while teaching, the next point.
     pub fn prompt(&self) -> String {
@@ -534,12 +539,14 @@ impl Session {
             .filter(|s| !s.is_empty())
             .collect();
         if names.is_empty() {
-            self.error(out, &bad(command, "which switch? POWER or DRY.RUN"));
+            self.error(out, &bad(command, "which switch? POWER, DRY.RUN or CP"));
             return;
         }
         for name in names {
             match command::resolve_switch(name) {
                 Some("POWER") => self.power = on,
+                // Continuous path: takes effect for the motions planned from now on.
+                Some("CP") => self.engine.controller_mut().set_cp(on),
                 Some(_) => {
                     if self.run == RunState::Executing {
                         self.error(out, &MonitorError::Busy { command: "DRY.RUN" });
@@ -550,7 +557,7 @@ impl Session {
                 None => {
                     let err = bad(
                         command,
-                        format!("unknown switch `{name}` (POWER or DRY.RUN)"),
+                        format!("unknown switch `{name}` (POWER, DRY.RUN or CP)"),
                     );
                     self.error(out, &err);
                 }

@@ -70,6 +70,7 @@ builtins! {
     Timer => "TIMER", 1, Some(1), "`TIMER(n)`, seconds";
     Speed => "SPEED", 1, Some(1), "`SPEED(1|2)`: monitor or program speed";
     Defined => "DEFINED", 1, Some(1), "`DEFINED(x)`";
+    Switch => "SWITCH", 1, Some(1), "`SWITCH(name)`: TRUE when the system switch is enabled (`SWITCH(CP)`)";
     Hand => "HAND", 0, Some(0), "`HAND()`: jaw opening, mm";
     Held => "HELD", 0, Some(0), "`HELD()`: true while the gripper holds a part";
     Force => "FORCE", 0, Some(0), "`FORCE()`: tool-z force, N";
@@ -85,7 +86,6 @@ builtins! {
 /// V+ functions a pasted program may use that RPL does not provide.
 pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
     "STATE",
-    "SWITCH",
     "TASK",
     "IOSTAT",
     "$ERROR",

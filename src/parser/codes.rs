@@ -59,7 +59,7 @@ codes! {
     UnknownFunction => "unknown_function",
         "A name followed by `(` that is not a built-in function.";
     UnsupportedFunction => "unsupported_function",
-        "A V+ function RPL does not provide (`STATE`, `SWITCH`, `$ERROR`, ...).";
+        "A V+ function RPL does not provide (`STATE`, `TASK`, `$ERROR`, ...).";
     UnsupportedStatement => "unsupported_statement",
         "Warning: a V+ statement RPL recognises but does not execute (`ATTACH`, `DETACH`, ...).";
     InvalidLabel => "invalid_label",

@@ -29,6 +29,7 @@ mod error;
 mod expr;
 mod format_spec;
 mod line;
+mod modes;
 mod module;
 mod recovery;
 mod rich;
@@ -37,6 +38,7 @@ mod stmt;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
+pub use modes::MODE_STATEMENTS;
 pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
 pub use stmt::UNSUPPORTED_STATEMENTS;

@@ -184,12 +184,13 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 }
             }
             Kw::Coarse | Kw::Fine => {
-                ops.count(0, 0, "COARSE [ALWAYS]");
+                ops.count(0, 1, "FINE [tolerance] [ALWAYS]");
                 S::Tolerance {
                     fine: keyword == Kw::Fine,
                     always: modifiers
                         .iter()
                         .any(|(modifier, _)| *modifier == Modifier::Always),
+                    tolerance: ops.optional(0),
                 }
             }
             Kw::Open | Kw::Close | Kw::OpenI | Kw::CloseI => {

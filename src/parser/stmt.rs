@@ -20,8 +20,6 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
     "ATTACH",
     "DETACH",
     "SELECT",
-    "ENABLE",
-    "DISABLE",
     "EXECUTE",
     "ABORT",
     "KILL",
@@ -33,10 +31,6 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
     "EXIT",
     "NEXT",
     "CALLS",
-    "CPON",
-    "CPOFF",
-    "NONULL",
-    "NULL",
     "MOVET",
     "MOVEST",
     "ALIGN",
@@ -49,7 +43,6 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
     "SETDEVICE",
     "FSET",
     "ACCURACY",
-    "BRAKE",
     "CLEAR.EVENT",
     "SET.EVENT",
     "TWAIT",
@@ -429,6 +422,9 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             second,
             Some(Token::Assign) | Some(Token::LBracket) | Some(Token::Eq)
         );
+        if !looks_assigned && let Some(kind) = self.mode_statement(&upper, &tokens[1..]) {
+            return kind;
+        }
         if !looks_assigned && UNSUPPORTED_STATEMENTS.contains(&upper.as_str()) {
             let text = source
                 .get(self.head.end..span.end)

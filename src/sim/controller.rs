@@ -40,6 +40,10 @@ use crate::sim::timescale::{Lookahead, TimeScale};
 use crate::sim::{Event, EventKind, OutputError, ServoColumns, TraceSample};
 mod servoed;
 use servoed::Settling;
+// Continuous-path blending: the CP switch, the queued next motion and the switch into it.
+mod blending;
+use blending::QueuedMotion;
+pub use blending::{MotionEnd, SettleMode};
 
 use crate::trajectory::{
     MotionKind, MotionRequest, PlanError, PlanOptions, Sample, Samples, SpeedSetting, Trajectory,
@@ -103,9 +107,25 @@ pub struct MotionSettings {
     pub decel: f64,
     /// LEFTY, RIGHTY, ... for the next joint motion to a pose.
     pub config: ConfigRequest,
-    /// FINE (true, the default) or COARSE, kept for the checker and the REPL; every motion
-    /// ends exactly at its target in the simulation.
+    /// `FINE ALWAYS` (true, the default) or `COARSE ALWAYS`: the tolerance a motion that ends
+    /// at rest settles to under a servo (`--servo pid`); under the ideal servo every motion
+    /// ends exactly on its target.
     pub fine: bool,
+    /// `FINE` or `COARSE` without ALWAYS: the next motion only.
+    pub fine_once: Option<bool>,
+    /// `FINE n` / `COARSE n`: the tolerances, percent of the standard ones (default 100).
+    pub fine_percent: f64,
+    pub coarse_percent: f64,
+    /// `CPON ALWAYS` (true, the default) / `CPOFF ALWAYS`: whether a motion may be blended
+    /// into the next (with the CP switch on, see [`Controller::cp_enabled`]).
+    pub cp: bool,
+    /// `CPON` / `CPOFF` without ALWAYS: the next motion only.
+    pub cp_once: Option<bool>,
+    /// `NULL ALWAYS` (true, the default) / `NONULL ALWAYS`: whether a motion that ends at
+    /// rest waits for the servos to settle.
+    pub null: bool,
+    /// `NULL` / `NONULL` without ALWAYS: the next motion only.
+    pub null_once: Option<bool>,
 }
 
 impl Default for MotionSettings {
@@ -118,6 +138,13 @@ impl Default for MotionSettings {
             decel: 100.0,
             config: ConfigRequest::default(),
             fine: true,
+            fine_once: None,
+            fine_percent: 100.0,
+            coarse_percent: 100.0,
+            cp: true,
+            cp_once: None,
+            null: true,
+            null_once: None,
         }
     }
 }
@@ -126,6 +153,19 @@ impl MotionSettings {
     /// The speed the next motion will run at (program speed, before the monitor speed).
     pub fn next_speed(&self) -> SpeedSetting {
         self.speed_once.unwrap_or(self.speed_always)
+    }
+
+    /// The V+ state at the start of a program: `FINE 100 ALWAYS`, `CPON ALWAYS`,
+    /// `NULL ALWAYS` (SPEED is the engine's; the CP switch is the controller's).
+    pub fn reset_motion_modes(&mut self) {
+        self.fine = true;
+        self.fine_once = None;
+        self.fine_percent = 100.0;
+        self.coarse_percent = 100.0;
+        self.cp = true;
+        self.cp_once = None;
+        self.null = true;
+        self.null_once = None;
     }
 }
 
@@ -146,11 +186,18 @@ struct ActiveMotion {
     /// The plan ahead of τ, read once the clock runs faster than planned.
     lookahead: Lookahead,
     line: u32,
+    /// How it ends: whether a next motion may blend out of it, how it settles.
+    end: MotionEnd,
+    /// The joints where it ends, once asked for (a Cartesian motion solves them).
+    final_joints: Option<Vec<f64>>,
+    /// The request it was planned by from rest, so that a blend may plan it again while its
+    /// clock is at 0 (`None` for a stop or a motion entered by a blend).
+    request: Option<MotionRequest>,
 }
 
 impl ActiveMotion {
     /// The motion, unless it has no sample after t = 0.
-    fn new(trajectory: Trajectory, line: u32, clock: TimeScale) -> Option<Self> {
+    fn new(trajectory: Trajectory, line: u32, clock: TimeScale, end: MotionEnd) -> Option<Self> {
         let mut samples = trajectory.samples();
         let mut sample = Sample::empty();
         // The sample at t = 0 is the state the arm is already in.
@@ -167,6 +214,9 @@ impl ActiveMotion {
             clock,
             lookahead: Lookahead::default(),
             line,
+            end,
+            final_joints: None,
+            request: None,
         })
     }
 
@@ -236,6 +286,12 @@ pub struct Controller {
     settling: Option<Settling>,
     /// The first servo failure of the run.
     servo_fault: Option<ServoError>,
+    /// The CP system switch (ENABLE/DISABLE CP): on by default.
+    cp_switch: bool,
+    /// The next motion, planned to blend out of the active one.
+    queued: Option<QueuedMotion>,
+    /// A queued motion that had to start from rest and could not be planned there.
+    queued_failure: Option<(u64, MotionError)>,
 }
 
 impl Controller {
@@ -270,6 +326,9 @@ impl Controller {
             servo: None,
             settling: None,
             servo_fault: None,
+            cp_switch: true,
+            queued: None,
+            queued_failure: None,
         }
     }
 
@@ -346,6 +405,7 @@ impl Controller {
     /// Places the arm at `q` at rest (the REPL's teaching; tests). Drops any motion.
     pub fn set_joints(&mut self, q: Vec<f64>) {
         self.active = None;
+        self.queued = None;
         self.tool_pose = forward(&self.effective, &q);
         if let Some(servo) = &mut self.servo {
             servo.reset(&q);
@@ -566,6 +626,16 @@ impl Controller {
                 });
             }
         }
+        let request = self.request_for(kind, speed);
+        self.start_request(&request, line)?;
+        self.settings.speed_once = None;
+        self.settings.config = ConfigRequest::default();
+        Ok(())
+    }
+
+    /// The request for a motion of `kind` at program speed `speed` with the current settings
+    /// (the monitor speed applied).
+    fn request_for(&self, kind: MotionKind, speed: SpeedSetting) -> MotionRequest {
         let monitor = self.settings.monitor_speed / 100.0;
         let mut request = MotionRequest::new(kind);
         request.speed = SpeedSetting {
@@ -575,10 +645,7 @@ impl Controller {
         request.accel_percent = self.settings.accel;
         request.decel_percent = self.settings.decel;
         request.config = self.settings.config;
-        self.start_request(&request, line)?;
-        self.settings.speed_once = None;
-        self.settings.config = ConfigRequest::default();
-        Ok(())
+        request
     }
 
     /// Plans `request` from the current joints with the effective robot and starts it.
@@ -590,7 +657,11 @@ impl Controller {
         }
         let clock = TimeScale::new(self.settings.monitor_speed);
         self.servo_motion_start(&trajectory);
-        self.active = ActiveMotion::new(trajectory, line, clock);
+        let end = self.take_motion_end();
+        self.active = ActiveMotion::new(trajectory, line, clock, end);
+        if let Some(active) = &mut self.active {
+            active.request = Some(request.clone());
+        }
         Ok(())
     }
 
@@ -598,18 +669,25 @@ impl Controller {
     /// planner's stop). The stop itself takes control periods; `is_moving` stays true until
     /// the arm is at rest. Used for UNTIL, REACTI and abort.
     pub fn stop_motion(&mut self) {
+        // A motion queued to blend out of this one is dropped with it.
+        self.queued = None;
         if let Some(active) = self.active.take() {
             let rate = active.clock.rate();
+            // A stop ends at rest, and settles as the motion it stops would have.
+            let end = MotionEnd {
+                blend_out: false,
+                ..active.end
+            };
             self.active = if rate > 1.0 {
                 // Faster than planned: the stop starts at the arm's actual velocity (rate
                 // times the plan's) and brakes at its own planned pace.
                 let stop = active.trajectory.stop_from_scaled(active.elapsed, rate);
                 let clock = TimeScale::new(self.settings.monitor_speed);
-                ActiveMotion::new(stop, active.line, clock)
+                ActiveMotion::new(stop, active.line, clock, end)
             } else {
                 // The stop runs on the motion's clock: it starts at the arm's actual velocity.
                 let stop = active.trajectory.stop_from(active.elapsed);
-                ActiveMotion::new(stop, active.line, active.clock)
+                ActiveMotion::new(stop, active.line, active.clock, end)
             };
         }
     }
@@ -680,6 +758,15 @@ impl Controller {
         self.write_sample(line);
         if finished {
             self.active = None;
+            // A blend starts before the motion it leaves ends; a queued motion still here
+            // could not be entered (BRAKE, a monitor speed change) and starts from rest.
+            if self.queued.is_some() && self.settling.is_none() {
+                self.start_queued_from_rest();
+            }
+        } else if self.queued.is_some() && self.active.is_some() {
+            self.enter_queued();
+        } else if self.queued.is_some() && self.settling.is_none() {
+            self.start_queued_from_rest();
         }
     }
 }

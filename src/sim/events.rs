@@ -50,6 +50,14 @@ pub enum EventKind {
         /// Why, in words.
         reason: String,
     },
+    /// A continuous-path blend started: the motion at the event's `line` was entered from the
+    /// motion at line `from`, their profiles overlapping for `overlap` seconds from now.
+    Blend {
+        /// The source line of the motion left.
+        from: u32,
+        /// How long the two motions overlap, s.
+        overlap: f64,
+    },
     /// A runtime error.
     Error {
         /// Its diagnostic code, e.g. `rpl::runtime::undefined_value`.
@@ -69,6 +77,7 @@ impl EventKind {
             EventKind::Contact { .. } => "contact",
             EventKind::Reaction { .. } => "reaction",
             EventKind::Stop { .. } => "stop",
+            EventKind::Blend { .. } => "blend",
             EventKind::Error { .. } => "error",
         }
     }
@@ -119,6 +128,10 @@ pub fn format_event(event: &Event) -> Result<String, OutputError> {
             key("program", string(program));
         }
         EventKind::Stop { reason } => key("reason", string(reason)),
+        EventKind::Blend { from, overlap } => {
+            key("from", from.to_string());
+            key("overlap", real("overlap", *overlap)?);
+        }
         EventKind::Error { code, message } => {
             key("code", string(code));
             key("message", string(message));

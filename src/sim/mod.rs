@@ -212,7 +212,9 @@ pub mod sink;
 mod timescale;
 mod trace_thread;
 
-pub use controller::{Controller, ControllerOptions, MotionError, MotionSettings};
+pub use controller::{
+    Controller, ControllerOptions, MotionEnd, MotionError, MotionSettings, SettleMode,
+};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};
 pub use signals::{SignalKind, Signals, signal_kind};

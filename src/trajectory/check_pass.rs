@@ -27,8 +27,9 @@ pub(crate) struct Demand {
 /// Samples taken at each end of the path by [`CartesianMotion::ends_demand`].
 const END_SAMPLES: usize = 3;
 
-/// The running worst demand over samples given one after another.
-struct DemandScan {
+/// The running worst demand over samples given one after another (also the check of a blend's
+/// samples, `blend.rs`).
+pub(super) struct DemandScan {
     /// Reciprocals of each joint's velocity and acceleration limits: the scan multiplies
     /// (divisions are slow).
     per_limit: Vec<(f64, f64)>,
@@ -46,6 +47,13 @@ struct DemandScan {
 
 impl DemandScan {
     fn new(motion: &CartesianMotion, robot: &Robot, dt: f64) -> Self {
+        // A motion from rest is at rest before its first sample; a stop starts moving.
+        Self::for_robot(robot, dt, motion.law.state(0.0).velocity == 0.0)
+    }
+
+    /// A scan against `robot`'s limits at control period `dt`; `starts_at_rest`: whether the
+    /// arm is at rest before the first sample (when no [`DemandScan::seed`] gives one).
+    pub(super) fn for_robot(robot: &Robot, dt: f64, starts_at_rest: bool) -> Self {
         let dof = robot.dof();
         DemandScan {
             per_limit: robot
@@ -55,8 +63,7 @@ impl DemandScan {
                 .collect(),
             per_dt: 1.0 / dt,
             per_dt2: 1.0 / (dt * dt),
-            // A motion from rest is at rest before its first sample; a stop starts moving.
-            starts_at_rest: motion.law.state(0.0).velocity == 0.0,
+            starts_at_rest,
             before_q: vec![0.0; dof],
             before_qd: vec![0.0; dof],
             first: true,
@@ -68,7 +75,14 @@ impl DemandScan {
     /// Takes the sample `q` (speeds `qd`, accelerations `qdd`) at path fraction `fraction`,
     /// followed by `next` (`q` itself after the last: rest).
     #[inline(always)]
-    fn sample(&mut self, q: &[f64], next: &[f64], qd: &[f64], qdd: &[f64], fraction: f64) {
+    pub(super) fn sample(
+        &mut self,
+        q: &[f64],
+        next: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        fraction: f64,
+    ) {
         // Equal lengths (one per joint) up front, so the loop indexes without checks.
         let n = self.per_limit.len();
         let (q, next, qd, qdd) = (&q[..n], &next[..n], &qd[..n], &qdd[..n]);
@@ -118,13 +132,13 @@ impl DemandScan {
     }
 
     /// Takes `q` and `qd` as the sample before the next one, without its own demands.
-    fn seed(&mut self, q: &[f64], qd: &[f64]) {
+    pub(super) fn seed(&mut self, q: &[f64], qd: &[f64]) {
         self.before_q.copy_from_slice(q);
         self.before_qd.copy_from_slice(qd);
         self.first = false;
     }
 
-    fn demand(&self) -> Demand {
+    pub(super) fn demand(&self) -> Demand {
         Demand {
             factor: f64::sqrt(self.worst_squared),
             ..self.demand

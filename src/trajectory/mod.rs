@@ -45,6 +45,7 @@
 //!   1024 samples for the motion's run (a bounded replay; the samples after it are solved
 //!   again).
 
+mod blend;
 pub mod cartesian;
 mod check_pass;
 mod cursor;
@@ -61,6 +62,10 @@ use crate::geometry::Pose;
 use crate::kinematics::ConfigRequest;
 use crate::robot::Robot;
 
+pub use blend::{
+    Blend, BlendSpace, MAX_BLEND_PERIODS, MIN_CARTESIAN_SEGMENT, MIN_JOINT_SEGMENT, NoBlend,
+    plan_blend,
+};
 pub use cartesian::{
     CartesianSolver, Configuration, Tracked, approach_pose, depart_pose, draw_pose, tool_draw_pose,
 };
@@ -69,6 +74,7 @@ pub use profile::{Profile, State1d, TimeLaw};
 pub use sample::{Sample, Samples};
 pub use solver::{RobotIk, configuration_words};
 
+use blend::BlendedMotion;
 use cartesian::{CartesianMotion, CartesianPath};
 use joint::{JointBrake, JointLine, check_joints, scaled_limits};
 use spline::ViaSpline;
@@ -221,6 +227,8 @@ pub(crate) enum Motion {
     Brake(JointBrake),
     Via(ViaSpline),
     Cartesian(Arc<CartesianMotion>),
+    /// A motion entered by a continuous-path blend from the one before (`blend.rs`).
+    Blended(Arc<BlendedMotion>),
 }
 
 impl std::fmt::Debug for Trajectory {
@@ -230,6 +238,7 @@ impl std::fmt::Debug for Trajectory {
             Motion::Brake(_) => "stop",
             Motion::Via(_) => "via",
             Motion::Cartesian(c) => c.path.kind_name(),
+            Motion::Blended(_) => "blended",
         };
         f.debug_struct("Trajectory")
             .field("kind", &kind)
@@ -400,6 +409,7 @@ impl Trajectory {
             Motion::Brake(brake) => brake.duration,
             Motion::Via(spline) => spline.duration(),
             Motion::Cartesian(c) => c.law.duration(),
+            Motion::Blended(b) => b.body.duration(),
         }
     }
 
@@ -470,6 +480,10 @@ impl Trajectory {
             Motion::Cartesian(c) => {
                 Motion::Cartesian(Arc::new(c.stop_from_scaled(&self.robot, t, rate, self.dt)))
             }
+            Motion::Blended(b) if t <= b.overlap as f64 * self.dt + 1e-9 => {
+                Motion::Brake(b.stop_from(t, rate, self.dt))
+            }
+            Motion::Blended(b) => return b.body.stop_from_scaled(t, rate),
         };
         Trajectory {
             robot: self.robot.clone(),
@@ -482,6 +496,8 @@ impl Trajectory {
     pub fn tool_speed_at(&self, t: f64) -> Option<f64> {
         match &self.motion {
             Motion::Cartesian(c) => Some(c.tool_speed_at(t.clamp(0.0, self.duration()))),
+            Motion::Blended(b) if t <= b.overlap as f64 * self.dt => b.tool_speed_at(t.max(0.0)),
+            Motion::Blended(b) => b.body.tool_speed_at(t),
             _ => None,
         }
     }
@@ -498,6 +514,24 @@ impl Trajectory {
         match &self.motion {
             Motion::Via(spline) => Some(&spline.times),
             _ => None,
+        }
+    }
+
+    /// For a motion entered by a continuous-path blend: how long the blend lasts from its
+    /// start (t = 0), s. `None` for a motion that starts at rest.
+    pub fn blend_overlap(&self) -> Option<f64> {
+        match &self.motion {
+            Motion::Blended(b) => Some(b.overlap as f64 * self.dt),
+            _ => None,
+        }
+    }
+
+    /// Whether the motion is a straight line or an arc (a blended one: the motion it enters).
+    pub fn is_cartesian(&self) -> bool {
+        match &self.motion {
+            Motion::Cartesian(_) => true,
+            Motion::Blended(b) => b.body.is_cartesian(),
+            _ => false,
         }
     }
 

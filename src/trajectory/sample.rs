@@ -6,6 +6,7 @@ use crate::geometry::Pose;
 use crate::kinematics::forward;
 use crate::robot::Robot;
 
+use super::blend::BlendedMotion;
 use super::cartesian::CartesianMotion;
 use super::cursor::CartesianCursor;
 use super::{Motion, Trajectory};
@@ -33,6 +34,16 @@ pub struct Samples {
     index: usize,
     count: usize,
     cursor: Option<CartesianCursor<Arc<CartesianMotion>, Arc<Robot>>>,
+    /// For a motion entered by a blend: the blend's checked samples, then the motion's own.
+    blend: Option<Box<BlendSamples>>,
+}
+
+/// The samples of a blended motion: the stored blend first (the motion's own samples are
+/// stepped alongside, so that its cursor is where the blend leaves it), then the motion's own.
+struct BlendSamples {
+    motion: Arc<BlendedMotion>,
+    body: Samples,
+    scratch: Sample,
 }
 
 impl Samples {
@@ -45,11 +56,20 @@ impl Samples {
             )),
             _ => None,
         };
+        let blend = match trajectory.motion() {
+            Motion::Blended(b) => Some(Box::new(BlendSamples {
+                motion: b.clone(),
+                body: b.body.samples(),
+                scratch: Sample::empty(),
+            })),
+            _ => None,
+        };
         Self {
             trajectory: trajectory.clone(),
             index: 0,
             count: trajectory.sample_count(),
             cursor,
+            blend,
         }
     }
 }
@@ -61,6 +81,14 @@ impl Samples {
         let index = index.min(count);
         let mut samples = Self::new(trajectory);
         match trajectory.motion() {
+            Motion::Blended(b) => {
+                samples.blend = Some(Box::new(BlendSamples {
+                    motion: b.clone(),
+                    body: b.body.samples_from(index),
+                    scratch: Sample::empty(),
+                }));
+                samples.index = index;
+            }
             Motion::Cartesian(c) if index > 0 => {
                 let (start_index, start_q) = c
                     .checkpoints
@@ -91,6 +119,19 @@ impl Samples {
     /// the robot's joint count); false after the last, `out` then unchanged. The same samples
     /// as [`Iterator::next`].
     pub fn next_into(&mut self, out: &mut Sample) -> bool {
+        if let Some(blend) = &mut self.blend {
+            let k = self.index;
+            if let Some(stored) = blend.motion.samples.get(k) {
+                if !blend.body.next_into(&mut blend.scratch) {
+                    return false;
+                }
+                copy_sample(stored, out);
+            } else if !blend.body.next_into(out) {
+                return false;
+            }
+            self.index += 1;
+            return true;
+        }
         if let Some(cursor) = &mut self.cursor {
             let dof = cursor.robot.dof();
             out.qd.resize(dof, 0.0);
@@ -130,12 +171,28 @@ impl Iterator for Samples {
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {
-        let left = match &self.cursor {
-            Some(cursor) => (cursor.last_index + 1).saturating_sub(cursor.index),
-            None => self.count - self.index,
+        let left = match (&self.blend, &self.cursor) {
+            (Some(blend), _) => blend.body.size_hint().0,
+            (None, Some(cursor)) => (cursor.last_index + 1).saturating_sub(cursor.index),
+            (None, None) => self.count.saturating_sub(self.index),
         };
         (left, Some(left))
     }
+}
+
+/// `from` into `out`, reusing `out`'s vectors.
+fn copy_sample(from: &Sample, out: &mut Sample) {
+    for (to, from) in [
+        (&mut out.q, &from.q),
+        (&mut out.qd, &from.qd),
+        (&mut out.qdd, &from.qdd),
+    ] {
+        to.clear();
+        to.extend_from_slice(from);
+    }
+    out.t = from.t;
+    out.tool_pose = from.tool_pose;
+    out.fraction = from.fraction;
 }
 
 impl Sample {
@@ -171,6 +228,14 @@ pub(crate) fn sample_into(trajectory: &Trajectory, t: f64, out: &mut Sample) {
         }
         Motion::Cartesian(c) => {
             *out = sample_at_cartesian(c, robot, t, trajectory.dt());
+            return;
+        }
+        Motion::Blended(b) => {
+            if t <= b.overlap as f64 * trajectory.dt() + 1e-9 {
+                b.sample_into(t, trajectory.dt(), out);
+            } else {
+                b.body.sample_into(t, out);
+            }
             return;
         }
     };

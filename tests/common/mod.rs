@@ -182,11 +182,27 @@ fn kind(k: &StmtKind) -> String {
         S::Config(config) => format!("({config:?})").to_uppercase(),
         S::Tool { location } => format!("(TOOL {})", expr(location)),
         S::Base { args } => format!("(BASE {})", optional_list(args)),
-        S::Tolerance { fine, always } => format!(
-            "({}{})",
+        S::Tolerance {
+            fine,
+            always,
+            tolerance,
+        } => format!(
+            "({}{}{})",
             if *fine { "FINE" } else { "COARSE" },
+            tolerance
+                .as_ref()
+                .map_or(String::new(), |t| format!(" {}", expr(t))),
             if *always { " ALWAYS" } else { "" }
         ),
+        S::MotionMode { mode, always } => {
+            format!("({}{})", mode.word(), if *always { " ALWAYS" } else { "" })
+        }
+        S::Switch { enable, switches } => format!(
+            "({} {})",
+            if *enable { "ENABLE" } else { "DISABLE" },
+            list(switches.iter().map(|n| n.text.clone()))
+        ),
+        S::Brake => "(BRAKE)".to_string(),
         S::Gripper { op, width } => match width {
             Some(width) => format!("({} {})", format!("{op:?}").to_uppercase(), expr(width)),
             None => format!("({op:?})").to_uppercase(),

@@ -219,6 +219,9 @@ impl Engine {
                     )
                 })?;
                 if info.kind == FunctionKind::Special {
+                    if info.name == "SWITCH" {
+                        return self.switch_value(args, expr);
+                    }
                     return self.defined(args, expr);
                 }
                 if info.name == "$ENCODE" {

@@ -3,6 +3,7 @@
 
 mod eval;
 mod motion;
+mod switches;
 mod wait;
 
 use std::collections::HashMap;
@@ -21,12 +22,11 @@ use crate::sim::{EventKind, SignalKind, signal_kind};
 
 /// V+ statements that change nothing in the simulation, executed as no-ops (the loader has
 /// warned about them): the one program owns the one robot, as V+ task 0 does after its
-/// automatic ATTACH; there is no continuous-path blending or servo nulling to switch. Every
-/// other unsupported statement stops the run with `rpl::runtime::unsupported`, because the
-/// program depends on its effect.
+/// automatic ATTACH (`DETACH` of the robot still waits for the motion, see
+/// `Engine::needs_idle_arm`). Every other unsupported statement stops the run with
+/// `rpl::runtime::unsupported`, because the program depends on its effect.
 pub const IGNORED_STATEMENTS: &[&str] = &[
-    "ATTACH", "DETACH", "SELECT", "ENABLE", "DISABLE", "CPON", "CPOFF", "NONULL", "NULL", "SINGLE",
-    "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG",
+    "ATTACH", "DETACH", "SELECT", "SINGLE", "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG",
 ];
 
 fn bad_operand(what: impl Into<String>, help: impl Into<String>) -> RuntimeErrorKind {
@@ -334,6 +334,9 @@ impl Engine {
             | StmtKind::Tool { .. }
             | StmtKind::Base { .. }
             | StmtKind::Tolerance { .. }
+            | StmtKind::MotionMode { .. }
+            | StmtKind::Switch { .. }
+            | StmtKind::Brake
             | StmtKind::Gripper { .. }
             | StmtKind::Grasp { .. } => self.setting(stmt, line),
             StmtKind::Signal { signals } => {

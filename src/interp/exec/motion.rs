@@ -1,9 +1,9 @@
 //! Motion, motion settings and gripper statements: values to motion requests for the
 //! controller (spec sections 3 and 4).
 
-use crate::ast::{Config, Expr, GripperOp, Modifier, Motion, Stmt, StmtKind};
+use crate::ast::{Config, Expr, GripperOp, Modifier, Motion, MotionMode, Stmt, StmtKind};
 use crate::geometry::{Pose, rot_z};
-use crate::interp::engine::{Engine, Flow, Wait};
+use crate::interp::engine::{Engine, Flow, HeldMotion, Wait};
 use crate::interp::runtime_error::{RuntimeError, RuntimeErrorKind};
 use crate::interp::value::Value;
 use crate::kinematics::{Elbow, Shoulder, Wrist};
@@ -59,7 +59,60 @@ impl Engine {
         stmt: &Stmt,
         line: u32,
     ) -> Result<Flow, RuntimeError> {
-        let here = self.controller.here();
+        let at = self.position();
+        let (kind, blame, speed) = match self.held_motion.take() {
+            Some(held) if held.at == at => (held.kind, held.blame, held.speed),
+            _ => self.motion_kind(motion, stmt)?,
+        };
+        if self.controller.is_busy() {
+            // Reached while the arm moves (see `Engine::may_blend`): planned to blend out of
+            // the motion in progress, the statement waits until it starts. When it cannot
+            // blend, it waits for the arm to stop and starts then, as without CP.
+            if until.is_none()
+                && let Some(id) = self.controller.queue_motion(kind.clone(), line, speed)
+            {
+                return Ok(Flow::Wait(Wait::Queued {
+                    id,
+                    span: stmt.span,
+                }));
+            }
+            self.held_motion = Some(HeldMotion {
+                at,
+                kind,
+                speed,
+                blame,
+            });
+            return Ok(Flow::Stay);
+        }
+        let started = match speed {
+            Some(speed) => self.controller.start_motion_at(kind, line, speed),
+            None => self.controller.start_motion(kind, line),
+        };
+        started.map_err(|e| RuntimeError::new(e, blame))?;
+        // A collision during this motion is reported at its statement.
+        self.motion_span = stmt.span;
+        match until {
+            Some(condition) => {
+                // The program waits in a guarded motion: nothing blends out of it.
+                self.controller.end_at_rest();
+                self.triggered = false;
+                Ok(Flow::Wait(Wait::Guard {
+                    condition: condition.clone(),
+                }))
+            }
+            None => Ok(Flow::Next),
+        }
+    }
+
+    /// What a motion statement asks for: the motion, the operand its errors point at, and
+    /// DRIVE's own speed. Relative motions (DEPART, DRAW, TDRAW, DRIVE) are relative to where
+    /// the motion in progress ends, the arm's pose when it is at rest.
+    fn motion_kind(
+        &mut self,
+        motion: &Motion,
+        stmt: &Stmt,
+    ) -> Result<(MotionKind, crate::ast::Span, Option<SpeedSetting>), RuntimeError> {
+        let here = self.controller.planned_pose();
         let mut speed = None;
         let (kind, blame) = match motion {
             Motion::Move { target } => match self.location(target)? {
@@ -135,7 +188,7 @@ impl Engine {
                     percent,
                     mmps: None,
                 });
-                let mut q = self.controller.joints().to_vec();
+                let mut q = self.controller.planned_joints();
                 q[(j - 1) as usize] += delta;
                 (MotionKind::Joint { target: q }, change.span)
             }
@@ -146,22 +199,7 @@ impl Engine {
                 stmt.span,
             ),
         };
-        let started = match speed {
-            Some(speed) => self.controller.start_motion_at(kind, line, speed),
-            None => self.controller.start_motion(kind, line),
-        };
-        started.map_err(|e| RuntimeError::new(e, blame))?;
-        // A collision during this motion is reported at its statement.
-        self.motion_span = stmt.span;
-        match until {
-            Some(condition) => {
-                self.triggered = false;
-                Ok(Flow::Wait(Wait::Guard {
-                    condition: condition.clone(),
-                }))
-            }
-            None => Ok(Flow::Next),
-        }
+        Ok((kind, blame, speed))
     }
 
     pub(crate) fn setting(&mut self, stmt: &Stmt, line: u32) -> Result<Flow, RuntimeError> {
@@ -266,7 +304,64 @@ impl Engine {
                 };
                 self.controller.set_base(base);
             }
-            StmtKind::Tolerance { fine, .. } => self.controller.settings_mut().fine = *fine,
+            StmtKind::Tolerance {
+                fine,
+                always,
+                tolerance,
+            } => {
+                let percent = match tolerance {
+                    Some(expr) => {
+                        let percent =
+                            self.eval_real(expr, if *fine { "FINE" } else { "COARSE" })?;
+                        if !(percent > 0.0 && percent.is_finite()) {
+                            return Err(RuntimeError::new(
+                                RuntimeErrorKind::BadOperand {
+                                    what: format!("tolerance {percent} % is not positive"),
+                                    help: "FINE and COARSE take a percentage of the standard tolerance, more than 0".into(),
+                                },
+                                expr.span,
+                            ));
+                        }
+                        Some(percent)
+                    }
+                    None => None,
+                };
+                let settings = self.controller.settings_mut();
+                // V+: the percentage becomes the default of later FINE (or COARSE) statements,
+                // ALWAYS or not.
+                match (fine, percent) {
+                    (true, Some(p)) => settings.fine_percent = p,
+                    (false, Some(p)) => settings.coarse_percent = p,
+                    _ => {}
+                }
+                if *always {
+                    settings.fine = *fine;
+                    settings.fine_once = None;
+                } else {
+                    settings.fine_once = Some(*fine);
+                }
+            }
+            StmtKind::MotionMode { mode, always } => {
+                let settings = self.controller.settings_mut();
+                let (slot, once, on) = match mode {
+                    MotionMode::CpOn => (&mut settings.cp, &mut settings.cp_once, true),
+                    MotionMode::CpOff => (&mut settings.cp, &mut settings.cp_once, false),
+                    MotionMode::Null => (&mut settings.null, &mut settings.null_once, true),
+                    MotionMode::NoNull => (&mut settings.null, &mut settings.null_once, false),
+                };
+                if *always {
+                    *slot = on;
+                    *once = None;
+                } else {
+                    *once = Some(on);
+                }
+            }
+            StmtKind::Switch { enable, switches } => {
+                for name in switches {
+                    self.set_switch(name, *enable)?;
+                }
+            }
+            StmtKind::Brake => self.controller.brake(line),
             StmtKind::Gripper { op, width } => {
                 let width = match width {
                     Some(e) => Some(self.eval_real(e, "gripper width")?),

@@ -25,6 +25,17 @@ impl Engine {
                 self.tick(line);
                 Ok(Flow::Wait(Wait::Motion))
             }
+            Wait::Queued { id, span } => {
+                // Started: the statement is done and the program goes on (at the start of the
+                // blend). A queued motion a stop dropped (REACTI) is not waited for either.
+                if self.controller.motions() >= id || self.controller.queued_motion() != Some(id) {
+                    // A collision from now on is this motion's.
+                    self.motion_span = span;
+                    return Ok(Flow::Next);
+                }
+                self.tick(line);
+                Ok(Flow::Wait(Wait::Queued { id, span }))
+            }
             Wait::Guard { condition } => {
                 if !self.controller.is_moving() {
                     return Ok(Flow::Next);

@@ -102,6 +102,7 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("TIMER", Machine, 1, Some(1), Real),
     info("SPEED", Machine, 1, Some(1), Real),
     info("DEFINED", Special, 1, Some(1), Real),
+    info("SWITCH", Special, 1, Some(1), Real),
     info("HAND", Machine, 0, Some(0), Real),
     info("HELD", Machine, 0, Some(0), Real),
     info("FORCE", Machine, 0, Some(0), Real),

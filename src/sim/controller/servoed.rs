@@ -2,9 +2,8 @@
 //! joints, and the settling of a motion at its target.
 
 use super::Controller;
-use crate::sim::servo::{
-    COARSE_TOLERANCE, FINE_TOLERANCE, SETTLE_TIMEOUT, Servo, ServoError, ServoMode,
-};
+use super::SettleMode;
+use crate::sim::servo::{FINE_TOLERANCE, SETTLE_TIMEOUT, Servo, ServoError, ServoMode};
 use crate::trajectory::Trajectory;
 
 /// A motion's reference has ended; the joints are settling.
@@ -12,6 +11,8 @@ use crate::trajectory::Trajectory;
 pub(super) struct Settling {
     pub(super) line: u32,
     pub(super) periods: u64,
+    /// The tolerance of the motion that ended (FINE/COARSE), deg or mm.
+    pub(super) tolerance: f64,
 }
 
 impl Controller {
@@ -71,16 +72,30 @@ impl Controller {
             return ended;
         };
         servo.step();
-        let tolerance = if self.settings.fine {
-            FINE_TOLERANCE
-        } else {
-            COARSE_TOLERANCE
+        // The motion's own FINE/COARSE and NULL/NONULL (taken when it started).
+        let settle = match (&self.settling, &self.active) {
+            (Some(settling), _) => SettleMode {
+                fine: true,
+                percent: 100.0 * settling.tolerance / FINE_TOLERANCE,
+                null: true,
+            },
+            (None, Some(active)) => active.end.settle,
+            (None, None) => SettleMode {
+                fine: true,
+                percent: 100.0,
+                null: true,
+            },
         };
+        let tolerance = settle.tolerance();
         let settled = servo.settled(tolerance);
         let worst = servo.worst(tolerance);
-        if ended && !settled {
+        if ended && !settled && settle.null {
             let line = self.motion_line().unwrap_or(0);
-            self.settling = Some(Settling { line, periods: 0 });
+            self.settling = Some(Settling {
+                line,
+                periods: 0,
+                tolerance,
+            });
             return true;
         }
         if let Some(settling) = &mut self.settling {
