@@ -703,3 +703,7 @@ impl BlendedMotion {
         Some((at(high) - at(low)).norm() / (high - low))
     }
 }
+
+#[cfg(test)]
+#[path = "blend_tests.rs"]
+mod tests;
