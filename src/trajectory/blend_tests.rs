@@ -80,7 +80,8 @@ fn two_joint_moves_overlap_by_the_shorter_ramp_and_add_up() {
     let robot = puma();
     // Joint 1 sweeps on in the same direction, joint 2 turns back: the sum stays within the
     // limits at SPEED 50.
-    let first = MotionRequest::joint(vec![40.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
+    let first =
+        MotionRequest::joint(vec![40.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
     let second =
         MotionRequest::joint(vec![90.0, 70.0, -100.0, 10.0, 0.0, 0.0]).with_speed_percent(50.0);
     let (a, b, blend) = pair(&robot, &robot.ready, &first, &second);
@@ -100,13 +101,21 @@ fn two_joint_moves_overlap_by_the_shorter_ramp_and_add_up() {
         _ => panic!("a joint move"),
     };
     let expected = ((ramp(&a, true).min(ramp(&b, false))) / dt + 1e-9).floor() * dt;
-    assert!((blend.overlap - expected).abs() < 1e-12, "{}", blend.overlap);
+    assert!(
+        (blend.overlap - expected).abs() < 1e-12,
+        "{}",
+        blend.overlap
+    );
     assert!((blend.start - (a.duration() - blend.overlap)).abs() < 1e-12);
     assert!(blend.replaces_previous.is_none());
     // Over the overlap the joints are the sum of the two motions' progress.
     let entered = all(&blend.trajectory);
     let q_at = b.sample_at(0.0).q;
-    for (k, sample) in entered.iter().enumerate().take((blend.overlap / dt) as usize + 1) {
+    for (k, sample) in entered
+        .iter()
+        .enumerate()
+        .take((blend.overlap / dt) as usize + 1)
+    {
         let t = k as f64 * dt;
         let (qa, qb) = (a.sample_at(blend.start + t), b.sample_at(t));
         for j in 0..6 {
@@ -160,10 +169,18 @@ fn the_corner_deviation_is_the_formula_of_speeds_accelerations_and_overlap() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x636f_726e);
     let mut equal = 0;
     for case in 0..cases(12) {
-        let corner = trans(rng.random_range(560.0..600.0), -250.0, 350.0, 0.0, 180.0, 0.0);
+        let corner = trans(
+            rng.random_range(560.0..600.0),
+            -250.0,
+            350.0,
+            0.0,
+            180.0,
+            0.0,
+        );
         let turn: f64 = rng.random_range(20.0..160.0);
         let heading: f64 = rng.random_range(-30.0..30.0);
-        let direction = |deg: f64| Vector3::new(deg.to_radians().cos(), deg.to_radians().sin(), 0.0);
+        let direction =
+            |deg: f64| Vector3::new(deg.to_radians().cos(), deg.to_radians().sin(), 0.0);
         let (e1, e2) = (direction(heading), direction(heading + turn));
         let from = corner.translation.vector - e1 * 100.0;
         let to = corner.translation.vector + e2 * 100.0;
@@ -201,16 +218,22 @@ fn the_corner_deviation_is_the_formula_of_speeds_accelerations_and_overlap() {
         // Tool accelerations: the laws' (in path fractions) times the path lengths.
         let (d, a) = (p1.decel * length1, p2.accel * length2);
         let overlap = blend.overlap;
-        let bound = (e2 - e1).norm() * a * d * overlap * overlap
-            / (2.0 * (a.sqrt() + d.sqrt()).powi(2));
+        let bound =
+            (e2 - e1).norm() * a * d * overlap * overlap / (2.0 * (a.sqrt() + d.sqrt()).powi(2));
         let deviation = closest_to(&blend.trajectory, overlap, &corner.translation.vector);
-        assert!(deviation <= bound + 1e-6, "case {case}: {deviation} > {bound}");
+        assert!(
+            deviation <= bound + 1e-6,
+            "case {case}: {deviation} > {bound}"
+        );
         if (a - d).abs() < 1e-9 * a {
             equal += 1;
             // a = d: sin(θ/2)·a·T²/4, reached at the middle of the overlap.
             let formula = (turn / 2.0).to_radians().sin() * a * overlap * overlap / 4.0;
             assert!((bound - formula).abs() < 1e-9);
-            assert!((deviation - formula).abs() < 1e-5, "case {case}: {deviation} vs {formula}");
+            assert!(
+                (deviation - formula).abs() < 1e-5,
+                "case {case}: {deviation} vs {formula}"
+            );
         }
     }
     assert!(equal >= cases(12) / 2);
@@ -259,7 +282,10 @@ fn blended_samples_never_exceed_a_limit_and_a_blend_that_would_is_made_gentler_o
     }
     // At full acceleration random joint moves often turn joints back at their limit, at half
     // they fit: both kinds of blend happen.
-    assert!(plain > 0 && gentler + refused > 0, "{plain} {gentler} {refused}");
+    assert!(
+        plain > 0 && gentler + refused > 0,
+        "{plain} {gentler} {refused}"
+    );
 }
 
 #[test]
@@ -273,7 +299,12 @@ fn motions_under_the_v_plus_segment_times_do_not_blend() {
     for (length, blends) in [(0.3, false), (0.6, true)] {
         let short = MotionRequest::line(trans(500.0 + length, -200.0, 350.0, 0.0, 180.0, 0.0));
         let (_, b, blend) = pair(&robot, &start, &long, &short);
-        assert_eq!(b.duration() >= MIN_CARTESIAN_SEGMENT - 1e-9, blends, "{}", b.duration());
+        assert_eq!(
+            b.duration() >= MIN_CARTESIAN_SEGMENT - 1e-9,
+            blends,
+            "{}",
+            b.duration()
+        );
         if blends {
             assert!(blend.is_ok(), "{length} mm: {:?}", blend.err());
         } else {
@@ -294,9 +325,12 @@ fn motions_under_the_v_plus_segment_times_do_not_blend() {
 #[test]
 fn a_blend_starts_no_sooner_than_now_and_not_inside_the_blend_before() {
     let robot = puma();
-    let first = MotionRequest::joint(vec![40.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
-    let second = MotionRequest::joint(vec![80.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
-    let third = MotionRequest::joint(vec![120.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
+    let first =
+        MotionRequest::joint(vec![40.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
+    let second =
+        MotionRequest::joint(vec![80.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
+    let third =
+        MotionRequest::joint(vec![120.0, 80.0, -90.0, 0.0, 0.0, 0.0]).with_speed_percent(50.0);
     let options = PlanOptions::default();
     let a = plan(&robot, &robot.ready, &first, &options).unwrap();
     let b = plan(&robot, &a.final_joints(), &second, &options).unwrap();
@@ -326,7 +360,8 @@ fn a_blend_starts_no_sooner_than_now_and_not_inside_the_blend_before() {
 fn a_joint_move_blends_into_a_line_in_joint_space_and_the_line_goes_on_as_planned() {
     let robot = puma();
     let above = trans(500.0, -100.0, 400.0, 0.0, 180.0, 0.0);
-    let first = MotionRequest::new(MotionKind::JointToPose { target: above }).with_speed_percent(30.0);
+    let first =
+        MotionRequest::new(MotionKind::JointToPose { target: above }).with_speed_percent(30.0);
     let second = MotionRequest::line(trans(500.0, 100.0, 400.0, 0.0, 180.0, 0.0)).with_mmps(150.0);
     let (a, b, blend) = pair(&robot, &robot.ready, &first, &second);
     let blend = blend.unwrap();
@@ -342,7 +377,10 @@ fn a_joint_move_blends_into_a_line_in_joint_space_and_the_line_goes_on_as_planne
     for (entered, own) in all(&blend.trajectory).iter().zip(all(body)).skip(n + 1) {
         assert_eq!(entered, &own);
         let p = entered.tool_pose.translation.vector;
-        assert!((p.x - 500.0).abs() < 1e-6 && (p.z - 400.0).abs() < 1e-6, "{p:?}");
+        assert!(
+            (p.x - 500.0).abs() < 1e-6 && (p.z - 400.0).abs() < 1e-6,
+            "{p:?}"
+        );
     }
     let _ = b;
 }
