@@ -206,16 +206,7 @@ pub struct Engine {
     /// A motion statement reached while the arm moved whose blend could not be planned: its
     /// place (call depth, program counter) and evaluated motion, started when the arm stops
     /// (so that its operands are evaluated once).
-    pub(crate) held_motion: Option<HeldMotion>,
-}
-
-/// See [`Engine::held_motion`].
-#[derive(Debug, Clone)]
-pub(crate) struct HeldMotion {
-    pub at: (usize, usize),
-    pub kind: crate::trajectory::MotionKind,
-    pub speed: Option<crate::trajectory::SpeedSetting>,
-    pub blame: Span,
+    pub(crate) held_motion: Option<crate::interp::exec::HeldMotion>,
 }
 
 impl Engine {
@@ -675,29 +666,6 @@ impl Engine {
             .map_or(Span::at(0), |i| i.span)
     }
 
-    /// Whether the motion statement `instr`, reached while the arm moves, is to be planned
-    /// as a continuous-path blend out of the motion in progress (once: a blend that could not
-    /// be planned leaves the statement waiting for the arm to stop). A guarded motion never
-    /// blends (the program waits in it).
-    fn may_blend(&self, instr: &Instr) -> bool {
-        let Op::Stmt(stmt) = &instr.op else {
-            return false;
-        };
-        let StmtKind::Motion { until: None, .. } = &stmt.kind else {
-            return false;
-        };
-        let held_here = self
-            .held_motion
-            .as_ref()
-            .is_some_and(|held| held.at == self.position());
-        !held_here && self.controller.can_queue()
-    }
-
-    /// The current statement's place: call depth and program counter.
-    pub(crate) fn position(&self) -> (usize, usize) {
-        (self.frames.len(), self.frames.last().map_or(0, |f| f.pc))
-    }
-
     /// Instructions that wait for the motion in progress (and the jaws) before acting: the
     /// V+ statements that break continuous path, and a motion that cannot blend. WAIT does not
     /// (V+: its condition is tested while the arm moves; the arm stops if the next motion does
@@ -726,7 +694,7 @@ impl Engine {
                         crate::ast::GripperOp::OpenI | crate::ast::GripperOp::CloseI | crate::ast::GripperOp::RelaxI)
                 ) || (matches!(stmt.kind, StmtKind::Return) && self.frames.len() == 1)
                     || matches!(&stmt.kind, StmtKind::Unsupported { keyword, text }
-                        if keyword.key == "detach" && detaches_the_robot(text))
+                        if keyword.key == "detach" && crate::interp::exec::detaches_the_robot(text))
             }
             Op::End => self.frames.len() == 1,
             _ => false,
@@ -976,13 +944,4 @@ impl Engine {
     ) -> Result<Value, RuntimeError> {
         self.eval(expr).map_err(|err| self.locate(err))
     }
-}
-
-/// `DETACH` with no logical unit or unit 0 (the robot): V+ waits for the motion to stop.
-fn detaches_the_robot(operands: &str) -> bool {
-    let unit: String = operands
-        .chars()
-        .filter(|c| !c.is_whitespace() && !matches!(c, '(' | ')'))
-        .collect();
-    unit.is_empty() || unit == "0"
 }

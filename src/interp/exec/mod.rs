@@ -3,6 +3,7 @@
 
 mod eval;
 mod motion;
+pub(crate) use motion::{HeldMotion, detaches_the_robot};
 mod switches;
 mod wait;
 

@@ -3,7 +3,8 @@
 
 use crate::ast::{Config, Expr, GripperOp, Modifier, Motion, MotionMode, Stmt, StmtKind};
 use crate::geometry::{Pose, rot_z};
-use crate::interp::engine::{Engine, Flow, HeldMotion, Wait};
+use crate::interp::compile::{Instr, Op};
+use crate::interp::engine::{Engine, Flow, Wait};
 use crate::interp::runtime_error::{RuntimeError, RuntimeErrorKind};
 use crate::interp::value::Value;
 use crate::kinematics::{Elbow, Shoulder, Wrist};
@@ -12,6 +13,15 @@ use crate::trajectory::{
     MotionKind, SpeedSetting, approach_pose, depart_pose, draw_pose, tool_draw_pose,
 };
 
+/// See [`Engine::held_motion`].
+#[derive(Debug, Clone)]
+pub(crate) struct HeldMotion {
+    pub at: (usize, usize),
+    pub kind: MotionKind,
+    pub speed: Option<SpeedSetting>,
+    pub blame: crate::ast::Span,
+}
+
 /// A location operand: a transformation, or a precision point (joint values).
 enum Location {
     Pose(Pose),
@@ -19,6 +29,29 @@ enum Location {
 }
 
 impl Engine {
+    /// Whether the motion statement `instr`, reached while the arm moves, is to be planned
+    /// as a continuous-path blend out of the motion in progress (once: a blend that could not
+    /// be planned leaves the statement waiting for the arm to stop). A guarded motion never
+    /// blends (the program waits in it).
+    pub(crate) fn may_blend(&self, instr: &Instr) -> bool {
+        let Op::Stmt(stmt) = &instr.op else {
+            return false;
+        };
+        let StmtKind::Motion { until: None, .. } = &stmt.kind else {
+            return false;
+        };
+        let held_here = self
+            .held_motion
+            .as_ref()
+            .is_some_and(|held| held.at == self.position());
+        !held_here && self.controller.can_queue()
+    }
+
+    /// The current statement's place: call depth and program counter.
+    pub(crate) fn position(&self) -> (usize, usize) {
+        (self.frames.len(), self.frames.last().map_or(0, |f| f.pc))
+    }
+
     fn location(&mut self, expr: &Expr) -> Result<Location, RuntimeError> {
         match self.eval(expr)? {
             Value::Trans(pose) => Ok(Location::Pose(pose)),
@@ -396,4 +429,13 @@ impl Engine {
         }
         Ok(Flow::Next)
     }
+}
+
+/// `DETACH` with no logical unit or unit 0 (the robot): V+ waits for the motion to stop.
+pub(crate) fn detaches_the_robot(operands: &str) -> bool {
+    let unit: String = operands
+        .chars()
+        .filter(|c| !c.is_whitespace() && !matches!(c, '(' | ')'))
+        .collect();
+    unit.is_empty() || unit == "0"
 }
