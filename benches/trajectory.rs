@@ -1,13 +1,14 @@
 //! Planner speed: a 6-DoF coordinated joint move, and a 250-sample straight line with inverse
 //! kinematics per sample (the targets: 2 µs and 300 µs), and one sample's inverse
-//! kinematics.
+//! kinematics; a pair of 250-sample lines stopped between and blended (continuous path: the
+//! blended pair at most 1.2 times the other).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rpl::kinematics::forward;
 use rpl::robot::builtin_robot;
-use rpl::trajectory::{MotionRequest, PlanOptions, plan};
+use rpl::trajectory::{MotionRequest, PlanOptions, plan, plan_blend};
 
 fn joint_move(c: &mut Criterion) {
     let robot = builtin_robot("puma560").unwrap();
@@ -76,5 +77,62 @@ fn one_sample_ik(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, joint_move, straight_line, one_sample_ik);
+/// Two 250-sample lines at 500 mm/s (375 mm each, the second turning 37° from the first), from
+/// rest to rest: planned and stepped one after the other, the second planned from where the
+/// first ended (as the controller does without CP), against the same pair blended (as the
+/// controller does with CP: the second planned from the first's end while it runs, the
+/// blend planned and checked, the first stepped up to the blend and the blended motion after).
+fn line_pair(c: &mut Criterion) {
+    let robot = builtin_robot("puma560").unwrap();
+    let start = [0.0, 45.0, -150.0, 0.0, 45.0, 0.0];
+    let from = forward(&robot, &start);
+    let at = |dx: f64, dy: f64| {
+        rpl::geometry::Pose::from_parts(
+            (from.translation.vector + nalgebra::Vector3::new(dx, dy, 0.0)).into(),
+            from.rotation,
+        )
+    };
+    let first = MotionRequest::line(at(0.0, 375.0));
+    let second = MotionRequest::line(at(-225.0, 675.0));
+    let options = PlanOptions::default();
+    let a = plan(&robot, &start, &first, &options).unwrap();
+    let b = plan(&robot, &a.final_joints(), &second, &options).unwrap();
+    assert_eq!((a.sample_count(), b.sample_count()), (251, 251));
+    let blend = plan_blend(&a, Some(&first), 0.0, &b, &second, &options).unwrap();
+    assert!(blend.replaces_previous.is_none() && (blend.overlap - 0.248).abs() < 1e-9);
+    let dt = options.dt;
+    c.bench_function(
+        "plan and step two 250-sample lines, stopping between",
+        |bench| {
+            bench.iter(|| {
+                let a = plan(black_box(&robot), black_box(&start), &first, &options).unwrap();
+                let mut sum = 0.0;
+                let mut end = Vec::new();
+                for sample in a.samples() {
+                    sum += sample.q[0];
+                    end = sample.q;
+                }
+                let b = plan(&robot, &end, &second, &options).unwrap();
+                sum + b.samples().map(|s| s.q[0]).sum::<f64>()
+            })
+        },
+    );
+    c.bench_function("plan and step the same two lines blended", |bench| {
+        bench.iter(|| {
+            let a = plan(black_box(&robot), black_box(&start), &first, &options).unwrap();
+            let b = plan(&robot, &a.final_joints(), &second, &options).unwrap();
+            let blend = plan_blend(&a, Some(&first), 0.0, &b, &second, &options).unwrap();
+            let until = (blend.start / dt).round() as usize;
+            let sum: f64 = a.samples().take(until + 1).map(|s| s.q[0]).sum();
+            sum + blend
+                .trajectory
+                .samples()
+                .skip(1)
+                .map(|s| s.q[0])
+                .sum::<f64>()
+        })
+    });
+}
+
+criterion_group!(benches, joint_move, straight_line, one_sample_ik, line_pair);
 criterion_main!(benches);

@@ -117,8 +117,13 @@ pub(crate) enum Wait {
     /// The motion in progress (after an UNTIL fired, or BREAK-like statements).
     Motion,
     /// A motion statement whose motion is queued to blend out of the one in progress
-    /// (continuous path): until the controller has started motion number `id`.
-    Queued { id: u64, span: Span },
+    /// (continuous path): until the controller has started motion number `id`. `held`: the
+    /// statement's evaluated motion, started from rest if a stop drops the queued one.
+    Queued {
+        id: u64,
+        span: Span,
+        held: Box<crate::interp::exec::HeldMotion>,
+    },
     /// A guarded motion: stop when `condition` holds.
     Guard { condition: crate::ast::Expr },
     /// DELAY: until the controller has run `until_tick` control periods. An end time rather

@@ -51,7 +51,7 @@ pub const STATEMENTS: &[(&str, &str, &str)] = &[
     (
         "BREAK",
         "BREAK",
-        "wait until the motion in progress has finished",
+        "wait until the motion in progress has finished (no blend into the next)",
     ),
     ("DELAY", "DELAY s", "wait s seconds (simulated)"),
     (
@@ -96,11 +96,50 @@ pub const STATEMENTS: &[(&str, &str, &str)] = &[
         "BASE dx, dy, dz, rz | BASE loc",
         "set the robot base transformation",
     ),
-    ("COARSE", "COARSE [ALWAYS]", "coarse positioning tolerance"),
+    (
+        "COARSE",
+        "COARSE [percent] [ALWAYS]",
+        "coarse settling tolerance where the arm stops; without ALWAYS the next motion only",
+    ),
     (
         "FINE",
-        "FINE [ALWAYS]",
-        "fine positioning tolerance (the default)",
+        "FINE [percent] [ALWAYS]",
+        "fine settling tolerance where the arm stops (the default)",
+    ),
+    (
+        "CPON",
+        "CPON [ALWAYS]",
+        "the next motion (ALWAYS: every one) may blend into the one after it",
+    ),
+    (
+        "CPOFF",
+        "CPOFF [ALWAYS]",
+        "wait for the arm; the next motion (ALWAYS: every one) ends at rest",
+    ),
+    (
+        "NULL",
+        "NULL [ALWAYS]",
+        "a motion that ends at rest waits for the servos to settle (the default)",
+    ),
+    (
+        "NONULL",
+        "NONULL [ALWAYS]",
+        "a motion that ends at rest does not wait for the servos to settle",
+    ),
+    (
+        "ENABLE",
+        "ENABLE CP",
+        "turn a system switch on: CP, continuous-path blending (the default)",
+    ),
+    (
+        "DISABLE",
+        "DISABLE CP",
+        "turn a system switch off: without CP every motion ends at rest",
+    ),
+    (
+        "BRAKE",
+        "BRAKE",
+        "stop the motion in progress on its path now (the program goes on)",
     ),
     (
         "OPEN",
@@ -304,11 +343,19 @@ mod tests {
                 "{word}"
             );
         }
-        // No entry for a word that is not a statement keyword.
+        // No entry for a word that is not a statement keyword (or one of the V+ statements
+        // that are names).
         for (word, ..) in STATEMENTS {
             assert!(
-                Kw::from_word(word).is_some_and(Kw::starts_statement),
+                Kw::from_word(word).is_some_and(Kw::starts_statement)
+                    || crate::parser::MODE_STATEMENTS.contains(word),
                 "{word}"
+            );
+        }
+        for word in crate::parser::MODE_STATEMENTS {
+            assert!(
+                STATEMENTS.iter().any(|(w, ..)| w == word),
+                "no help for {word}"
             );
         }
     }

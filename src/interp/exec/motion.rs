@@ -107,6 +107,12 @@ impl Engine {
                 return Ok(Flow::Wait(Wait::Queued {
                     id,
                     span: stmt.span,
+                    held: Box::new(HeldMotion {
+                        at,
+                        kind,
+                        speed,
+                        blame,
+                    }),
                 }));
             }
             self.held_motion = Some(HeldMotion {

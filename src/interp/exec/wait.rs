@@ -25,16 +25,22 @@ impl Engine {
                 self.tick(line);
                 Ok(Flow::Wait(Wait::Motion))
             }
-            Wait::Queued { id, span } => {
+            Wait::Queued { id, span, held } => {
                 // Started: the statement is done and the program goes on (at the start of the
-                // blend). A queued motion a stop dropped (REACTI) is not waited for either.
-                if self.controller.motions() >= id || self.controller.queued_motion() != Some(id) {
+                // blend).
+                if self.controller.motions() >= id {
                     // A collision from now on is this motion's.
                     self.motion_span = span;
                     return Ok(Flow::Next);
                 }
+                if self.controller.queued_motion() != Some(id) {
+                    // A stop dropped it (PANIC; REACTI and errors drop the wait too): the
+                    // statement starts its motion from rest when the arm has stopped.
+                    self.held_motion = Some(*held);
+                    return Ok(Flow::Stay);
+                }
                 self.tick(line);
-                Ok(Flow::Wait(Wait::Queued { id, span }))
+                Ok(Flow::Wait(Wait::Queued { id, span, held }))
             }
             Wait::Guard { condition } => {
                 if !self.controller.is_moving() {
