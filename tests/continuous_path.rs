@@ -632,3 +632,53 @@ fn under_the_pid_servo_the_arm_settles_at_a_stop_within_fine_or_coarse() {
     let (_, tight) = settle("COARSE 20");
     assert!(tight <= 0.05 * 0.2 + 1e-12, "{tight}");
 }
+
+#[test]
+fn after_panic_and_proceed_the_motion_that_was_queued_starts_from_rest() {
+    use rpl::monitor::{Session, SessionOptions};
+    let dir = std::env::temp_dir().join(format!("rpl-cp-panic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("panic.rpl");
+    std::fs::write(
+        &file,
+        ".PROGRAM main()
+    MOVE TRANS(500, -250, 400, 0, 180, 0)
+    BREAK
+    SPEED 100 MMPS ALWAYS
+    MOVES TRANS(600, -250, 400, 0, 180, 0)
+    MOVES TRANS(600, -150, 400, 0, 180, 0)
+    BREAK
+.END
+",
+    )
+    .unwrap();
+    let mut session = Session::new(load_robot("puma560").unwrap(), SessionOptions::default());
+    for line in [format!("LOAD {}", file.display()), "EXECUTE main".into()] {
+        let out = session.handle_line(&line);
+        assert_eq!(out.errors, 0, "{}", out.text);
+    }
+    // 0.2 s into the first line (the second is queued behind it), PANIC, then PROCEED.
+    let before = session.engine().controller().ticks();
+    while session.engine().controller().motions() < 2 {
+        session.advance(1);
+    }
+    assert!(session.engine().controller().ticks() - before < 1000);
+    session.advance(50);
+    assert_eq!(session.engine().controller().queued_motion(), Some(3));
+    session.handle_line("PANIC");
+    assert!(!session.engine().controller().is_moving());
+    assert_eq!(session.engine().controller().queued_motion(), None);
+    // The program stops before its next statement: the motion statement, again.
+    let out = session.advance(1);
+    assert!(out.text.contains("MOVES TRANS(600, -150"), "{}", out.text);
+    assert!(session.engine().is_paused());
+    session.handle_line("PROCEED");
+    let out = session.run_until_stopped();
+    assert_eq!(out.errors, 0, "{}", out.text);
+    // The second motion ran, from where the arm had stopped, to its target.
+    let here = session.engine().here().translation.vector;
+    assert!((here - nalgebra::Vector3::new(600.0, -150.0, 400.0)).norm() < 1e-6);
+    assert_eq!(session.engine().controller().motions(), 3);
+    assert_eq!(session.engine().controller().queued_motion(), None);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
