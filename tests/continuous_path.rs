@@ -682,3 +682,27 @@ fn after_panic_and_proceed_the_motion_that_was_queued_starts_from_rest() {
     assert_eq!(session.engine().controller().queued_motion(), None);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The example programs' golden traces (re-blessed with blending) keep every joint within its
+/// velocity and acceleration limits, by finite differences of the blessed rows.
+#[test]
+fn the_example_programs_golden_traces_stay_within_the_joint_limits() {
+    let robot = load_robot("puma560").unwrap();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("programs");
+    for program in ["approach", "arc", "feeder", "io", "square", "tower"] {
+        let text = std::fs::read_to_string(dir.join(format!("{program}.golden.csv"))).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        let run = Run {
+            header,
+            rows,
+            events: Vec::new(),
+            output: Vec::new(),
+            outcome: RunOutcome::Finished(rpl::interp::Finish::End),
+        };
+        assert_joint_limits(&run, &robot);
+    }
+}

@@ -169,16 +169,12 @@ fn rpl_run_reaches_the_taught_scara_points() {
     );
     assert!(run.status.success(), "{}", text(&run.stderr));
     let ends = ends_by_line(&trace_rows(&dir.join("t.csv")));
-    // Columns: t, j1..j4, x, y, z, yaw, pitch, roll, hand, line. Lines 2 (MOVE #p1), 3 (MOVES
-    // p2), 5 (MOVES pick) end at the hand-derived points, to the trace's 1e-6.
+    // Columns: t, j1..j4, x, y, z, yaw, pitch, roll, hand, line. Lines 3 (MOVES p2) and 5
+    // (MOVES pick) end at the hand-derived points, to the trace's 1e-6: the arm stops there
+    // (CLOSEI and OPENI wait for it). MOVE #p1 (line 2) blends into MOVES p2 (continuous
+    // path): #p1 is a via point, passed at the corner's rounding.
     let at = |line: u32| ends.iter().find(|(l, _)| *l == line).unwrap().1.clone();
-    let p1 = at(2);
-    assert_eq!(&p1[1..5], &[0.0, 90.0, -50.0, 0.0]);
-    for (line, want) in [
-        (2, [325.0, 275.0, 337.0]),
-        (3, [300.0, 275.0, 337.0]),
-        (5, [300.0, 275.0, 357.0]),
-    ] {
+    for (line, want) in [(3, [300.0, 275.0, 337.0]), (5, [300.0, 275.0, 357.0])] {
         let row = at(line);
         for k in 0..3 {
             assert!((row[5 + k] - want[k]).abs() <= 1e-6, "line {line}: {row:?}");
@@ -186,6 +182,12 @@ fn rpl_run_reaches_the_taught_scara_points() {
         // R = Rz(90): V+ angles yaw 0, pitch 0, roll 90.
         assert!((row[10] - 90.0).abs() <= 1e-6, "line {line}: {row:?}");
     }
+    // #p1 (325, 275, 337) is passed within the corner's rounding (1.23 mm here).
+    let closest = trace_rows(&dir.join("t.csv"))
+        .iter()
+        .map(|r| ((r[5] - 325.0).powi(2) + (r[6] - 275.0).powi(2) + (r[7] - 337.0).powi(2)).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    assert!(closest < 2.0, "{closest}");
     // CLOSEI (line 4) closes the jaws fully (nothing between them); OPENI (6) opens them.
     assert_eq!(at(4)[11], 0.0);
     assert_eq!(at(6)[11], 80.0);

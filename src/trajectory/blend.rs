@@ -238,8 +238,24 @@ pub fn plan_blend(
         let (Some(first), Some(second)) = (segment(&prev), segment(&next)) else {
             continue;
         };
-        let ideal = first.ramp(true).min(second.ramp(false));
-        let overlap = overlap_bound(&prev, &next, ideal, lower, dt);
+        let overlap = if replaced {
+            overlap_bound(
+                &prev,
+                &next,
+                first.ramp(true).min(second.ramp(false)),
+                lower,
+                dt,
+            )
+        } else {
+            // Decelerating sooner, the previous motion leaves the one under way where its
+            // gentler ramp starts: the blend must start no later, so it covers that ramp.
+            let covering = (first.ramp(true) / dt - 1e-9).ceil() as usize;
+            let bound = overlap_bound(&prev, &next, covering as f64 * dt, lower, dt);
+            if bound < covering {
+                continue;
+            }
+            covering
+        };
         // Gentler ramps take longer: worth it only if the pair still ends sooner than with a
         // stop between the motions as planned.
         let together = prev.duration() + next.duration() - overlap as f64 * dt;

@@ -398,3 +398,47 @@ fn blends_are_deterministic() {
     assert_eq!(one.start.to_bits(), two.start.to_bits());
     assert_eq!(all(&one.trajectory), all(&two.trajectory));
 }
+
+/// The previous motion under way (no request to plan it again): a gentler blend decelerates
+/// it sooner, and must start where the motion being followed still agrees with it.
+#[test]
+fn a_gentler_blend_out_of_a_motion_under_way_starts_on_the_motion_followed() {
+    let robot = puma();
+    let options = PlanOptions::default();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x7761_7921);
+    let mut gentler = 0;
+    for case in 0..cases(24) {
+        let q = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+            vec![
+                rng.random_range(-60.0..60.0),
+                rng.random_range(40.0..110.0),
+                rng.random_range(-150.0..-60.0),
+                0.0,
+                rng.random_range(-40.0..40.0),
+                0.0,
+            ]
+        };
+        let start = q(&mut rng);
+        let first = MotionRequest::joint(q(&mut rng));
+        let second = MotionRequest::joint(q(&mut rng));
+        let a = plan(&robot, &start, &first, &options).unwrap();
+        let b = plan(&robot, &a.final_joints(), &second, &options).unwrap();
+        let Ok(blend) = plan_blend(&a, None, 0.0, &b, &second, &options) else {
+            continue;
+        };
+        assert!(blend.replaces_previous.is_none(), "case {case}");
+        let Motion::Blended(motion) = blend.trajectory.motion() else {
+            panic!("blended");
+        };
+        if motion.previous.duration() > a.duration() {
+            gentler += 1;
+        }
+        let here = a.sample_at(blend.start).q;
+        let entered = blend.trajectory.sample_at(0.0).q;
+        for j in 0..6 {
+            assert!((here[j] - entered[j]).abs() < 1e-9, "case {case} joint {j}");
+        }
+        assert_within_limits(&robot, &joined(&a, &blend), a.dt());
+    }
+    assert!(gentler > 0, "no gentler blend in {} cases", cases(24));
+}

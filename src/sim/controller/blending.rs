@@ -299,6 +299,15 @@ impl Controller {
         let Some(left) = self.active.take() else {
             return;
         };
+        // The blend starts in the state the arm is in (the planner's promise).
+        debug_assert!(
+            queued.blend.trajectory.samples().next().is_some_and(|s| s
+                .q
+                .iter()
+                .zip(&self.joints)
+                .all(|(a, b)| (a - b).abs() < 1e-6)),
+            "a blend that does not start where the arm is"
+        );
         self.motions += 1;
         let overlap = queued.blend.overlap;
         self.active =
