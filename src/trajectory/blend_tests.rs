@@ -118,8 +118,8 @@ fn two_joint_moves_overlap_by_the_shorter_ramp_and_add_up() {
     {
         let t = k as f64 * dt;
         let (qa, qb) = (a.sample_at(blend.start + t), b.sample_at(t));
-        for j in 0..6 {
-            let sum = qa.q[j] + qb.q[j] - q_at[j];
+        for (j, at) in q_at.iter().enumerate() {
+            let sum = qa.q[j] + qb.q[j] - at;
             assert!((sample.q[j] - sum).abs() < 1e-9, "sample {k} joint {j}");
             assert!((sample.qd[j] - (qa.qd[j] + qb.qd[j])).abs() < 1e-9);
         }
@@ -435,8 +435,8 @@ fn a_gentler_blend_out_of_a_motion_under_way_starts_on_the_motion_followed() {
         }
         let here = a.sample_at(blend.start).q;
         let entered = blend.trajectory.sample_at(0.0).q;
-        for j in 0..6 {
-            assert!((here[j] - entered[j]).abs() < 1e-9, "case {case} joint {j}");
+        for (j, (h, e)) in here.iter().zip(&entered).enumerate() {
+            assert!((h - e).abs() < 1e-9, "case {case} joint {j}");
         }
         assert_within_limits(&robot, &joined(&a, &blend), a.dt());
     }

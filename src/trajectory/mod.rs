@@ -526,15 +526,6 @@ impl Trajectory {
         }
     }
 
-    /// Whether the motion is a straight line or an arc (a blended one: the motion it enters).
-    pub fn is_cartesian(&self) -> bool {
-        match &self.motion {
-            Motion::Cartesian(_) => true,
-            Motion::Blended(b) => b.body.is_cartesian(),
-            _ => false,
-        }
-    }
-
     pub(crate) fn motion(&self) -> &Motion {
         &self.motion
     }
