@@ -4,6 +4,7 @@
 //! blended pair at most 1.2 times the other).
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rpl::kinematics::forward;
@@ -101,36 +102,73 @@ fn line_pair(c: &mut Criterion) {
     let blend = plan_blend(&a, Some(&first), 0.0, &b, &second, &options).unwrap();
     assert!(blend.replaces_previous.is_none() && (blend.overlap - 0.248).abs() < 1e-9);
     let dt = options.dt;
+    let stopping_between = || {
+        let a = plan(black_box(&robot), black_box(&start), &first, &options).unwrap();
+        let mut sum = 0.0;
+        let mut end = Vec::new();
+        for sample in a.samples() {
+            sum += sample.q[0];
+            end = sample.q;
+        }
+        let b = plan(&robot, &end, &second, &options).unwrap();
+        sum + b.samples().map(|s| s.q[0]).sum::<f64>()
+    };
+    let blended = || {
+        let a = plan(black_box(&robot), black_box(&start), &first, &options).unwrap();
+        let b = plan(&robot, &a.final_joints(), &second, &options).unwrap();
+        let blend = plan_blend(&a, Some(&first), 0.0, &b, &second, &options).unwrap();
+        let until = (blend.start / dt).round() as usize;
+        let sum: f64 = a.samples().take(until + 1).map(|s| s.q[0]).sum();
+        sum + blend
+            .trajectory
+            .samples()
+            .skip(1)
+            .map(|s| s.q[0])
+            .sum::<f64>()
+    };
+    // The ratio, from rounds that alternate the two (this machine's speed drifts by up to
+    // 1.5 times within minutes, more under other builds): each round times 20 of each.
+    let time = |f: &dyn Fn() -> f64| {
+        let start = Instant::now();
+        for _ in 0..20 {
+            black_box(f());
+        }
+        start.elapsed().as_secs_f64() / 20.0
+    };
+    let (mut stops, mut blends, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 0..21 {
+        let (stop, blend) = if round % 2 == 0 {
+            let stop = time(&stopping_between);
+            (stop, time(&blended))
+        } else {
+            let blend = time(&blended);
+            (time(&stopping_between), blend)
+        };
+        stops.push(stop);
+        blends.push(blend);
+        ratios.push(blend / stop);
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (low, high) = (
+        ratios.iter().copied().fold(f64::INFINITY, f64::min),
+        ratios.iter().copied().fold(0.0, f64::max),
+    );
+    println!(
+        "line pair, 21 alternating rounds of 20: stopping between {:.1} µs, blended {:.1} µs \
+         (medians); blended / stopping between: median {:.3} (rounds {low:.3} to {high:.3})",
+        median(&mut stops) * 1e6,
+        median(&mut blends) * 1e6,
+        median(&mut ratios),
+    );
     c.bench_function(
         "plan and step two 250-sample lines, stopping between",
-        |bench| {
-            bench.iter(|| {
-                let a = plan(black_box(&robot), black_box(&start), &first, &options).unwrap();
-                let mut sum = 0.0;
-                let mut end = Vec::new();
-                for sample in a.samples() {
-                    sum += sample.q[0];
-                    end = sample.q;
-                }
-                let b = plan(&robot, &end, &second, &options).unwrap();
-                sum + b.samples().map(|s| s.q[0]).sum::<f64>()
-            })
-        },
+        |bench| bench.iter(stopping_between),
     );
     c.bench_function("plan and step the same two lines blended", |bench| {
-        bench.iter(|| {
-            let a = plan(black_box(&robot), black_box(&start), &first, &options).unwrap();
-            let b = plan(&robot, &a.final_joints(), &second, &options).unwrap();
-            let blend = plan_blend(&a, Some(&first), 0.0, &b, &second, &options).unwrap();
-            let until = (blend.start / dt).round() as usize;
-            let sum: f64 = a.samples().take(until + 1).map(|s| s.q[0]).sum();
-            sum + blend
-                .trajectory
-                .samples()
-                .skip(1)
-                .map(|s| s.q[0])
-                .sum::<f64>()
-        })
+        bench.iter(blended)
     });
 }
 

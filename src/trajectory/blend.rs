@@ -20,9 +20,11 @@
 //! The blended samples are checked like every other sample: each joint's velocity and
 //! acceleration (planned and by finite differences, across both ends of the blend), and the
 //! tool speed, which may never exceed its speed at the two ends of the blend. A blend that does
-//! not pass is shortened (the overlap halved) until one does; when not even one period passes,
-//! there is no blend and the previous motion ends at rest. So is a motion that takes less than
-//! the V+ minimum segment times (32 ms straight, 16 ms joint-interpolated).
+//! not pass is first made gentler (both ramps longer and softer, see [`plan_blend`]: on
+//! trapezoids the two ramps' accelerations add up over the overlap, which no shorter overlap
+//! changes), then shortened (the overlap halved) until one passes; when not even one period
+//! passes, there is no blend and the previous motion ends at rest. So is a motion that takes
+//! less than the V+ minimum segment times (32 ms straight, 16 ms joint-interpolated).
 //!
 //! The corner: for two lines whose ramps are at tool accelerations `d` (the previous one's
 //! deceleration) and `a` (the next one's acceleration), overlapping for `T`, the tool passes the
