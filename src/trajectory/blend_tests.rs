@@ -442,3 +442,24 @@ fn a_gentler_blend_out_of_a_motion_under_way_starts_on_the_motion_followed() {
     }
     assert!(gentler > 0, "no gentler blend in {} cases", cases(24));
 }
+
+/// What a blend reads of a line from the middle (its samples from an index, its end joints)
+/// is what stepping the line from its start gives, to the bit.
+#[test]
+fn a_lines_samples_from_the_middle_and_its_end_are_the_stepped_ones() {
+    let robot = puma();
+    let start = joints_at(&robot, &trans(450.0, -250.0, 400.0, 0.0, 180.0, 0.0));
+    let line = plan(
+        &robot,
+        &start,
+        &MotionRequest::line(trans(650.0, -150.0, 350.0, 0.0, 180.0, 20.0)),
+        &PlanOptions::default(),
+    )
+    .unwrap();
+    let stepped = all(&line);
+    assert_eq!(line.final_joints(), stepped.last().unwrap().q);
+    for index in [1, 63, 64, 65, stepped.len() - 3] {
+        let from: Vec<Sample> = line.samples_from(index).collect();
+        assert_eq!(from, stepped[index..], "from {index}");
+    }
+}

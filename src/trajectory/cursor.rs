@@ -124,6 +124,27 @@ impl Replay {
     }
 }
 
+impl CartesianMotion {
+    /// How many of the first samples (after the start) the check pass's replay holds for the
+    /// motion's time law: 0 when it has none for it.
+    pub(crate) fn replayed_samples(&self, dof: usize) -> usize {
+        let replay = &self.replay;
+        let valid = replay.law == Some(self.law)
+            && replay.joints.len() == replay.len() * dof
+            && replay.states.len() == replay.len();
+        if valid { replay.len() } else { 0 }
+    }
+
+    /// The joints of sample `index` (1 ..= [`CartesianMotion::replayed_samples`]) as the check
+    /// pass solved them, the very ones stepping the motion gives.
+    pub(crate) fn replayed_joints(&self, index: usize, dof: usize) -> Option<&[f64]> {
+        if index == 0 || index > self.replayed_samples(dof) {
+            return None;
+        }
+        self.replay.joints.get((index - 1) * dof..index * dof)
+    }
+}
+
 /// What [`CartesianCursor::advance`] tells of a sample besides its joints and derivatives.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Step {

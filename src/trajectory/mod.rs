@@ -434,6 +434,13 @@ impl Trajectory {
 
     /// The joint values where the motion ends.
     pub fn final_joints(&self) -> Vec<f64> {
+        // A Cartesian motion's last sample as its check pass solved it, when its replay holds
+        // it (the joints stepping the motion ends on), without solving the end again.
+        if let Motion::Cartesian(c) = &self.motion
+            && let Some(q) = c.replayed_joints(self.sample_count() - 1, self.robot.dof())
+        {
+            return q.to_vec();
+        }
         self.sample_at(self.duration()).q
     }
 

@@ -89,6 +89,18 @@ impl Samples {
                 }));
                 samples.index = index;
             }
+            // Within the check pass's replay: stepped from the start through it (copies, and
+            // the very samples stepping from the start gives).
+            Motion::Cartesian(c)
+                if index > 0 && index <= c.replayed_samples(trajectory.robot().dof()) =>
+            {
+                let mut skipped = Sample::empty();
+                for _ in 0..index {
+                    if !samples.next_into(&mut skipped) {
+                        break;
+                    }
+                }
+            }
             Motion::Cartesian(c) if index > 0 => {
                 let (start_index, start_q) = c
                     .checkpoints
