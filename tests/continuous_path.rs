@@ -1,7 +1,7 @@
 //! Continuous-path motion (V+ CP, issue 16) as a program sees it: consecutive motions blend,
 //! with their corners rounded by the documented amount; the statements that break the path
 //! stop the arm on its target; the CP switch and CPON/CPOFF; long generated paths; segments
-//! too short for a transition. Expected values come from the program's own numbers (speeds,
+//! too short for a transition; `rpl check`'s dry run. Expected values come from the program's own numbers (speeds,
 //! accelerations, geometry) and the formulas of README "Continuous path", not from the code.
 
 use std::path::Path;
@@ -705,4 +705,72 @@ fn the_example_programs_golden_traces_stay_within_the_joint_limits() {
         };
         assert_joint_limits(&run, &robot);
     }
+}
+
+/// `rpl check`'s dry run blends as `rpl run` does (the same cycle time) and reports each
+/// motion once, at its line, analysed from where it starts: the previous motion's target, so
+/// the per-motion slowdowns of `programs/square.rpl` (two of its sides are slowed by the
+/// joints' limits) are those of the same program with CP off, each motion planned from rest.
+#[test]
+fn the_dry_run_of_rpl_check_blends_and_reports_each_motion_from_its_start() {
+    let dir = std::env::temp_dir().join(format!("rpl-cp-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let check = |name: &str, source: &str| -> serde_json::Value {
+        let path = dir.join(name);
+        std::fs::write(&path, source).unwrap();
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_rpl"))
+            .args(["check", "--format", "json"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{output:?}");
+        let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        report["files"][0]["programs"][0].clone()
+    };
+    let square =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("programs/square.rpl"))
+            .unwrap();
+    let off_source = square.replacen("    AUTO side\n", "    AUTO side\n    DISABLE CP\n", 1);
+    assert_ne!(off_source, square);
+    let on = check("square_on.rpl", &square);
+    let off = check("square_off.rpl", &off_source);
+    let cycle = |report: &serde_json::Value| report["cycle_time"].as_f64().unwrap();
+    let (engine, trace, events) = engine(&square, load_robot("puma560").unwrap(), Cell::empty());
+    let ran = finish(engine, trace, events);
+    finished(&ran);
+    assert!((cycle(&on) - ran.duration()).abs() < 1e-9, "{on}");
+    assert!(cycle(&on) < cycle(&off));
+    let motions = |report: &serde_json::Value| -> Vec<(u64, String, Option<f64>)> {
+        report["motion_list"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| {
+                (
+                    m["line"].as_u64().unwrap(),
+                    m["kind"].as_str().unwrap().to_string(),
+                    m["slowdown"].as_f64(),
+                )
+            })
+            .collect()
+    };
+    let (on, off) = (motions(&on), motions(&off));
+    let lines: Vec<u64> = on.iter().map(|m| m.0).collect();
+    assert_eq!(lines, [13, 16, 17, 18, 20]);
+    assert_eq!(
+        on.iter().filter(|m| m.2.is_some_and(|s| s > 1.1)).count(),
+        2,
+        "{on:?}"
+    );
+    // DISABLE CP is one line more: the same motions a line further down.
+    assert_eq!(on.len(), off.len());
+    for (a, b) in on.iter().zip(&off) {
+        assert_eq!((a.0 + 1, &a.1), (b.0, &b.1));
+        match (a.2, b.2) {
+            (None, None) => {}
+            (Some(x), Some(y)) => assert!((x - y).abs() < 1e-9, "line {}: {x} {y}", a.0),
+            other => panic!("line {}: {other:?}", a.0),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

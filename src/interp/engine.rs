@@ -212,6 +212,8 @@ pub struct Engine {
     /// place (call depth, program counter) and evaluated motion, started when the arm stops
     /// (so that its operands are evaluated once).
     pub(crate) held_motion: Option<crate::interp::exec::HeldMotion>,
+    /// Dry-run mode (`interp::dry_run`): `None` in a normal run.
+    pub(crate) dry_run: Option<Box<crate::interp::dry_run::DryRunState>>,
 }
 
 impl Engine {
@@ -268,6 +270,7 @@ impl Engine {
             immediate_base: None,
             type_pending: String::new(),
             held_motion: None,
+            dry_run: None,
         }
     }
 
@@ -505,10 +508,13 @@ impl Engine {
             None => {
                 if self.needs_idle_arm(instr) && self.controller.is_busy() && !self.may_blend(instr)
                 {
+                    // One period of the motion the statement waits for; a collision in it is
+                    // taken below, at once, not when the motion has ended.
                     self.tick(instr.line);
-                    return self.after_waiting_period(instr);
+                    Ok(Flow::Stay)
+                } else {
+                    self.execute(instr, &program, host)
                 }
-                self.execute(instr, &program, host)
             }
         };
         // A queued motion that had to start from rest (after BRAKE) and could not be planned
@@ -518,14 +524,7 @@ impl Engine {
             None => result,
         };
         let result = match self.controller.take_collision() {
-            Some(hit) => Err(RuntimeError::new(
-                RuntimeErrorKind::Collision {
-                    object: hit.object,
-                    cell: self.controller.cell().origin.clone(),
-                    depth: hit.depth,
-                },
-                self.motion_span,
-            )),
+            Some(hit) => self.collision_found(hit, result),
             None => result,
         };
         // A servo that did not settle fails the program at its motion, like a collision.
@@ -813,7 +812,7 @@ impl Engine {
     }
 
     /// Adds the place to an error.
-    fn locate(&self, err: RuntimeError) -> RuntimeError {
+    pub(crate) fn locate(&self, err: RuntimeError) -> RuntimeError {
         let program = self
             .frames
             .last()

@@ -97,10 +97,16 @@ impl Engine {
             Some(held) if held.at == at => (held.kind, held.blame, held.speed),
             _ => self.motion_kind(motion, stmt)?,
         };
+        // The dry run keeps the request to put the arm at its target if it is refused.
+        let refused = self.is_dry_run().then(|| kind.clone());
+        if refused.is_some() {
+            self.dry_run_before_motion(&kind, speed);
+        }
         if self.controller.is_busy() {
             // Reached while the arm moves (see `Engine::may_blend`): planned to blend out of
             // the motion in progress, the statement waits until it starts. When it cannot
-            // blend, it waits for the arm to stop and starts then, as without CP.
+            // blend, it waits for the arm to stop and starts then, as without CP (a motion
+            // the planner refuses is refused then, with the arm at rest).
             if until.is_none()
                 && let Some(id) = self.controller.queue_motion(kind.clone(), line, speed)
             {
@@ -127,7 +133,15 @@ impl Engine {
             Some(speed) => self.controller.start_motion_at(kind, line, speed),
             None => self.controller.start_motion(kind, line),
         };
-        started.map_err(|e| RuntimeError::new(e, blame))?;
+        if let Err(error) = started {
+            if refused.is_some() {
+                self.motion_span = stmt.span;
+            }
+            return self.motion_refused(refused, error, blame, line);
+        }
+        if refused.is_some() {
+            self.dry_run_started(stmt.span, line);
+        }
         // A collision during this motion is reported at its statement.
         self.motion_span = stmt.span;
         match until {

@@ -31,6 +31,7 @@ impl Engine {
                 if self.controller.motions() >= id {
                     // A collision from now on is this motion's.
                     self.motion_span = span;
+                    self.dry_run_started(span, line);
                     return Ok(Flow::Next);
                 }
                 if self.controller.queued_motion() != Some(id) {
