@@ -1,8 +1,9 @@
 //! Continuous-path motion (V+ CP, issue 16) as a program sees it: consecutive motions blend,
 //! with their corners rounded by the documented amount; the statements that break the path
 //! stop the arm on its target; the CP switch and CPON/CPOFF; long generated paths; segments
-//! too short for a transition; `rpl check`'s dry run. Expected values come from the program's own numbers (speeds,
-//! accelerations, geometry) and the formulas of README "Continuous path", not from the code.
+//! too short for a transition; `rpl check`'s dry run. Expected values come from the program's
+//! own numbers (speeds, accelerations, geometry) and the formulas of README "Continuous path",
+//! not from the code.
 
 use std::path::Path;
 

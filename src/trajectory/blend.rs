@@ -481,16 +481,32 @@ fn blended_samples(
     let robot = prev.robot();
     let dof = robot.dof();
     // The previous motion from one period before the blend (k = -1) to its end (k = overlap),
-    // the next from its start to two periods after the blend (τ index overlap + 2).
-    let wanted = match space {
-        BlendSpace::Joint => overlap + 2,
-        BlendSpace::Cartesian => 2,
+    // the next from its start to two periods after the blend (τ index overlap + 2). A
+    // Cartesian blend reads the previous motion's two samples before it, the next one's start
+    // and two samples after it (the poses in between come from the paths).
+    let (before, after, tail) = match space {
+        BlendSpace::Joint => {
+            let before: Vec<Sample> = prev
+                .samples_from(start_index - 1)
+                .take(overlap + 2)
+                .collect();
+            let after: Vec<Sample> = next.samples().take(overlap + 3).collect();
+            if before.len() < overlap + 2 || after.len() < overlap + 3 {
+                return None;
+            }
+            let tail = after[overlap + 1..].to_vec();
+            (before, after, tail)
+        }
+        BlendSpace::Cartesian => {
+            let before: Vec<Sample> = prev.samples_from(start_index - 1).take(2).collect();
+            let after: Vec<Sample> = next.samples().take(1).collect();
+            let tail: Vec<Sample> = next.samples_from(overlap + 1).take(2).collect();
+            if before.len() < 2 || after.is_empty() || tail.len() < 2 {
+                return None;
+            }
+            (before, after, tail)
+        }
     };
-    let before: Vec<Sample> = prev.samples_from(start_index - 1).take(wanted).collect();
-    let after: Vec<Sample> = next.samples().take(overlap + 3).collect();
-    if before.len() < wanted || after.len() < overlap + 3 {
-        return None;
-    }
     let next_start = &after[0];
     let mut samples = Vec::with_capacity(overlap + 1);
     let mut first = before[1].clone();
@@ -537,22 +553,28 @@ fn blended_samples(
                 c2.start_config
             };
             let solver = &c2.solver;
-            let mut earlier = before[0].q.clone();
+            let mut guess = vec![0.0; dof];
             for k in 1..=overlap {
                 let tau = k as f64 * dt;
+                // The next motion's state at τ, as its own samples have it (its fraction).
+                let state = c2.law.state(tau);
                 let pose = compose(
                     &path_pose(c1, start + tau),
-                    &path_pose(c2, tau),
+                    &c2.path.pose_at(state.position),
                     &next_start.tool_pose,
                 );
+                // The guess: the line through the two samples before.
                 let seed = &samples[k - 1].q;
-                let guess: Vec<f64> = seed
-                    .iter()
-                    .zip(&earlier)
-                    .map(|(s, e)| 2.0 * s - e)
-                    .collect();
+                let earlier = if k >= 2 {
+                    &samples[k - 2].q
+                } else {
+                    &before[0].q
+                };
+                for ((g, s), e) in guess.iter_mut().zip(seed).zip(earlier) {
+                    *g = 2.0 * s - e;
+                }
                 let tracked = solver
-                    .track_in_branch(&pose, &guess, reference, Vec::new())
+                    .track_in_branch(&pose, &guess, reference, Vec::with_capacity(dof))
                     .ok()?;
                 let q = tracked.q;
                 if !q
@@ -568,25 +590,21 @@ fn blended_samples(
                         return None;
                     }
                 }
-                earlier = seed.clone();
                 samples.push(Sample {
                     t: tau,
                     q,
                     qd: vec![0.0; dof],
                     qdd: vec![0.0; dof],
                     tool_pose: pose,
-                    fraction: after[k].fraction,
+                    fraction: state.position,
                 });
             }
             // Speeds and accelerations by central differences over the neighbouring samples.
             for k in 1..=overlap {
-                let plus = if k == overlap {
-                    after[overlap + 1].q.clone()
-                } else {
-                    samples[k + 1].q.clone()
-                };
-                let minus = samples[k - 1].q.clone();
-                let sample = &mut samples[k];
+                let (done, rest) = samples.split_at_mut(k);
+                let minus = &done[k - 1].q;
+                let (sample, later) = rest.split_first_mut()?;
+                let plus = later.first().map_or(&tail[0].q, |s| &s.q);
                 for j in 0..dof {
                     sample.qd[j] = (plus[j] - minus[j]) / (2.0 * dt);
                     sample.qdd[j] = (plus[j] - 2.0 * sample.q[j] + minus[j]) / (dt * dt);
@@ -594,28 +612,29 @@ fn blended_samples(
             }
         }
     }
-    within_limits(prev, &before, &samples, &after, overlap).then_some(samples)
+    within_limits(prev, &before[..2], &samples, &tail).then_some(samples)
 }
 
 /// Every joint within its velocity and acceleration limits at every blended sample and at the
 /// samples on both sides of the blend (whose finite differences now reach into it), and the
-/// tool no faster during the blend than just before and just after it.
+/// tool no faster during the blend than just before and just after it. `before`: the previous
+/// motion's samples at k = -1 and 0; `tail`: the next motion's at k = overlap + 1 and + 2.
 fn within_limits(
     prev: &Trajectory,
     before: &[Sample],
     samples: &[Sample],
-    after: &[Sample],
-    overlap: usize,
+    tail: &[Sample],
 ) -> bool {
     let robot = prev.robot();
     let dt = prev.dt();
-    // k = -1, 0 (before), 1..=overlap (samples), overlap + 1, overlap + 2 (after).
+    let overlap = samples.len() - 1;
+    // k = -1, 0 (before), 1..=overlap (samples), overlap + 1, overlap + 2 (tail).
     let at = |k: usize| -> &Sample {
         match k {
             0 => &before[0],
             1 => &before[1],
             k if k <= overlap + 1 => &samples[k - 1],
-            k => &after[k - 1],
+            k => &tail[k - overlap - 2],
         }
     };
     let last = overlap + 3;

@@ -458,7 +458,16 @@ fn a_lines_samples_from_the_middle_and_its_end_are_the_stepped_ones() {
     .unwrap();
     let stepped = all(&line);
     assert_eq!(line.final_joints(), stepped.last().unwrap().q);
-    for index in [1, 63, 64, 65, stepped.len() - 3] {
+    for index in [
+        1,
+        2,
+        63,
+        64,
+        65,
+        stepped.len() - 3,
+        stepped.len() - 2,
+        stepped.len() - 1,
+    ] {
         let from: Vec<Sample> = line.samples_from(index).collect();
         assert_eq!(from, stepped[index..], "from {index}");
     }

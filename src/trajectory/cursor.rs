@@ -229,6 +229,28 @@ impl<M: Deref<Target = CartesianMotion>, R: Deref<Target = Robot>> CartesianCurs
         self.recording.unwrap_or_default()
     }
 
+    /// A cursor at sample `index` of the motion's [`Replay`] (1 ..= its length) in the state
+    /// stepping it from the start through `index` samples leaves it in (the replay's knots are
+    /// the ones stepping gives, and no configuration is checked within the replay), without
+    /// stepping: `None` when the replay does not hold that sample.
+    pub fn in_replay(motion: M, robot: R, dt: f64, index: usize) -> Option<Self> {
+        if index == 0 || index > motion.replayed_samples(robot.dof()) {
+            return None;
+        }
+        let start = motion.start_q.clone();
+        let mut cursor = Self::starting_at(motion, robot, dt, 0, start);
+        cursor.replaying = true;
+        let previous = if index == 1 {
+            cursor.current.take()
+        } else {
+            cursor.replayed(index - 1)
+        };
+        cursor.current = cursor.replayed(index);
+        cursor.previous = previous;
+        cursor.index = index;
+        Some(cursor)
+    }
+
     /// A cursor whose first sample is `index`, with joints `q` there (the start or a checkpoint).
     pub fn starting_at(motion: M, robot: R, dt: f64, index: usize, q: Vec<f64>) -> Self {
         let last_index = (motion.law.duration() / dt).round() as usize;

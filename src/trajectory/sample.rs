@@ -89,17 +89,17 @@ impl Samples {
                 }));
                 samples.index = index;
             }
-            // Within the check pass's replay: stepped from the start through it (copies, and
-            // the very samples stepping from the start gives).
+            // Within the check pass's replay: the cursor put where stepping from the start
+            // leaves it (the very samples stepping gives, and no inverse kinematics).
             Motion::Cartesian(c)
                 if index > 0 && index <= c.replayed_samples(trajectory.robot().dof()) =>
             {
-                let mut skipped = Sample::empty();
-                for _ in 0..index {
-                    if !samples.next_into(&mut skipped) {
-                        break;
-                    }
-                }
+                samples.cursor = CartesianCursor::in_replay(
+                    c.clone(),
+                    trajectory.shared_robot().clone(),
+                    trajectory.dt(),
+                    index,
+                );
             }
             Motion::Cartesian(c) if index > 0 => {
                 let (start_index, start_q) = c
