@@ -331,7 +331,8 @@ fn each_statement_that_breaks_continuous_path_stops_the_arm_on_its_target() {
         "TOOL TRANS(0, 0, 0)",
         "BASE 0, 0, 0, 0",
         "CPOFF",
-        "DETACH",
+        // The robot detached (V+ waits for the motion), then attached again for the last line.
+        "DETACH\n    ATTACH",
         "PAUSE",
         // Not satisfied before the motion ends (the line runs from 1.224 s to 2.412 s).
         "WAIT TIMER(1) > 4",

@@ -249,12 +249,21 @@ fn simple_stmt(kind: &StmtKind) -> String {
             }
             text
         }
-        StmtKind::Accel { accel, decel } => {
+        StmtKind::Accel {
+            profile,
+            accel,
+            decel,
+        } => {
             let mut operands = accel.as_ref().map(expr).unwrap_or_default();
             if let Some(decel) = decel {
                 operands = format!("{operands}, {}", expr(decel));
             }
-            keyword_then("ACCEL", operands)
+            match profile {
+                // The profile is an expression inside the parentheses: `(2)` is a Number node,
+                // `((n))` a Paren node, so printing it inside `( )` reads back the same.
+                Some(profile) => keyword_then(&format!("ACCEL ({})", expr(profile)), operands),
+                None => keyword_then("ACCEL", operands),
+            }
         }
         StmtKind::Config(config) => match config {
             Config::Lefty => "LEFTY",
@@ -269,8 +278,8 @@ fn simple_stmt(kind: &StmtKind) -> String {
         StmtKind::Base { args } => keyword_then("BASE", optional_list(args)),
         StmtKind::Tolerance {
             fine,
-            always,
             tolerance,
+            always,
         } => {
             let word = optional(if *fine { "FINE" } else { "COARSE" }, tolerance);
             if *always {
@@ -286,16 +295,6 @@ fn simple_stmt(kind: &StmtKind) -> String {
                 mode.word().to_string()
             }
         }
-        StmtKind::Switch { enable, switches } => {
-            // System switch names, upper case as V+ prints them (`ENABLE CP`).
-            let names: Vec<String> = switches
-                .iter()
-                .map(|n| n.text.to_ascii_uppercase())
-                .collect();
-            let word = if *enable { "ENABLE" } else { "DISABLE" };
-            format!("{word} {}", names.join(", "))
-        }
-        StmtKind::Brake => "BRAKE".to_string(),
         StmtKind::Gripper { op, width } => {
             let word = match op {
                 GripperOp::Open => "OPEN",
@@ -312,7 +311,7 @@ fn simple_stmt(kind: &StmtKind) -> String {
             None => format!("GRASP {}", expr(min_width)),
         },
         StmtKind::Signal { signals } => keyword_then("SIGNAL", list(signals)),
-        StmtKind::Wait { condition } => format!("WAIT {}", expr(condition)),
+        StmtKind::Wait { condition } => optional("WAIT", condition),
         StmtKind::React {
             signal,
             program,
@@ -329,8 +328,13 @@ fn simple_stmt(kind: &StmtKind) -> String {
         StmtKind::Ignore { signal } => format!("IGNORE {}", expr(signal)),
         StmtKind::ReactE { program } => format!("REACTE {}", name(program)),
         StmtKind::Lock { priority } => format!("LOCK {}", expr(priority)),
-        StmtKind::IfGoto { condition, target } => {
-            format!("IF {} THEN {}", expr(condition), target.value)
+        StmtKind::IfGoto {
+            condition,
+            target,
+            goto,
+        } => {
+            let word = if *goto { "GOTO" } else { "THEN" };
+            format!("IF {} {word} {}", expr(condition), target.value)
         }
         StmtKind::Goto { target } => format!("GOTO {}", target.value),
         StmtKind::Call {
@@ -344,9 +348,18 @@ fn simple_stmt(kind: &StmtKind) -> String {
                 format!("CALL {}", name(program))
             }
         }
+        StmtKind::Calls { program, args } => super::system::calls(program, args),
+        StmtKind::LoopJump { exit, count } => super::system::loop_jump(*exit, *count),
+        StmtKind::System(system) => super::system::system(system),
         StmtKind::Return => "RETURN".to_string(),
         StmtKind::Type { items } => keyword_then("TYPE", optional_list(items)),
-        StmtKind::Prompt { text, target: t } => format!("PROMPT {}, {}", expr(text), target(t)),
+        StmtKind::Prompt { text, targets } => {
+            let variables: Vec<String> = targets.iter().map(target).collect();
+            match text {
+                Some(text) => format!("PROMPT {}, {}", expr(text), variables.join(", ")),
+                None => format!("PROMPT , {}", variables.join(", ")),
+            }
+        }
         StmtKind::Pause => "PAUSE".to_string(),
         StmtKind::Halt => "HALT".to_string(),
         StmtKind::Stop => "STOP".to_string(),

@@ -273,6 +273,78 @@ impl Walker<'_> {
         }
     }
 
+    /// A V+ system statement: its expressions are reads, except switch and parameter names
+    /// (not variables), EXECUTE's program (a call) and CALIBRATE's status (a write).
+    fn system(&mut self, system: &SystemStmt) {
+        use SystemStmt as S;
+        let name_indices = |this: &mut Self, name: &Expr| {
+            if let ExprKind::Element { indices, .. } = &name.kind {
+                this.exprs(indices);
+            }
+        };
+        match system {
+            S::Timer { timer, value } => {
+                self.expr(timer);
+                self.expr(value);
+            }
+            S::Execute {
+                task,
+                program,
+                args,
+                cycles,
+                step,
+                ..
+            } => {
+                self.opt(task);
+                if let Some(program) = program {
+                    self.program_ref(program, RefKind::Call, args.len());
+                }
+                for arg in args {
+                    self.opt(arg);
+                }
+                self.opt(cycles);
+                self.opt(step);
+            }
+            S::Abort { task } | S::Kill { task } | S::Release { task } | S::Event { task, .. } => {
+                self.opt(task)
+            }
+            S::WaitEvent { mask, timeout } => {
+                self.opt(mask);
+                self.opt(timeout);
+            }
+            S::Attach { lun, mode, device } => {
+                self.opt(lun);
+                self.opt(mode);
+                self.opt(device);
+            }
+            S::Detach { lun } => self.opt(lun),
+            S::Select { unit, .. } => self.expr(unit),
+            S::Enable { switches, .. } => {
+                for switch in switches {
+                    name_indices(self, switch);
+                }
+            }
+            S::SetSwitch {
+                switch: name,
+                value,
+            }
+            | S::Parameter {
+                parameter: name,
+                value,
+            } => {
+                name_indices(self, name);
+                self.expr(value);
+            }
+            S::Calibrate { mode, status } => {
+                self.opt(mode);
+                if let Some(status) = status {
+                    self.target(status, Role::Write);
+                }
+            }
+            S::Brake | S::EStop => {}
+        }
+    }
+
     fn exprs<'e>(&mut self, exprs: impl IntoIterator<Item = &'e Expr>) {
         for expr in exprs {
             self.expr(expr);
@@ -302,6 +374,7 @@ impl Walker<'_> {
             }
             ExprKind::Paren(inner) => self.expr(inner),
             ExprKind::Number(_)
+            | ExprKind::Radix { .. }
             | ExprKind::String(_)
             | ExprKind::Constant(_)
             | ExprKind::Format(_)
@@ -346,18 +419,33 @@ impl Walker<'_> {
         self.stmt = stmt.span;
         self.info.labels.extend(stmt.label);
         match &stmt.kind {
+            StmtKind::Tolerance { tolerance, .. } => self.opt(tolerance),
+            StmtKind::Calls { program, args } => {
+                self.expr(program);
+                for arg in args.iter().flatten() {
+                    match &arg.kind {
+                        ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
+                            self.occurrence(name, Role::ByReference)
+                        }
+                        ExprKind::Element { array, indices } => {
+                            self.occurrence(array, Role::ByReference);
+                            self.exprs(indices);
+                        }
+                        _ => self.expr(arg),
+                    }
+                }
+            }
+            StmtKind::System(system) => self.system(system),
             StmtKind::Empty
             | StmtKind::Break
+            | StmtKind::LoopJump { .. }
             | StmtKind::Config(_)
             | StmtKind::MotionMode { .. }
-            | StmtKind::Switch { .. }
-            | StmtKind::Brake
             | StmtKind::Return
             | StmtKind::Pause
             | StmtKind::Halt
             | StmtKind::Stop
             | StmtKind::Unsupported { .. } => {}
-            StmtKind::Tolerance { tolerance, .. } => self.opt(tolerance),
             StmtKind::Assign { target, value, .. }
             | StmtKind::Point { target, value }
             | StmtKind::Decompose { target, value } => {
@@ -391,7 +479,12 @@ impl Walker<'_> {
                 self.expr(speed);
                 self.opt(rotation);
             }
-            StmtKind::Accel { accel, decel } => {
+            StmtKind::Accel {
+                profile,
+                accel,
+                decel,
+            } => {
+                self.opt(profile);
                 self.opt(accel);
                 self.opt(decel);
             }
@@ -407,7 +500,7 @@ impl Walker<'_> {
                 self.info.label_refs.extend(*label);
             }
             StmtKind::Signal { signals } => self.exprs(signals),
-            StmtKind::Wait { condition } => self.expr(condition),
+            StmtKind::Wait { condition } => self.opt(condition),
             StmtKind::React {
                 signal,
                 program,
@@ -435,7 +528,9 @@ impl Walker<'_> {
                 }
                 self.clause(end);
             }
-            StmtKind::IfGoto { condition, target } => {
+            StmtKind::IfGoto {
+                condition, target, ..
+            } => {
                 self.expr(condition);
                 self.info.label_refs.push(*target);
             }
@@ -514,9 +609,11 @@ impl Walker<'_> {
                     self.opt(item);
                 }
             }
-            StmtKind::Prompt { text, target } => {
-                self.expr(text);
-                self.target(target, Role::Write);
+            StmtKind::Prompt { text, targets } => {
+                self.opt(text);
+                for target in targets {
+                    self.target(target, Role::Write);
+                }
             }
             StmtKind::Fail { message } => self.opt(message),
             StmtKind::Error { body } => self.stmts(body),

@@ -128,13 +128,13 @@ pub const STATEMENTS: &[(&str, &str, &str)] = &[
     ),
     (
         "ENABLE",
-        "ENABLE CP",
-        "turn a system switch on: CP, continuous-path blending (the default)",
+        "ENABLE switch, ...",
+        "turn V+ system switches on (CP: continuous-path blending, on by default)",
     ),
     (
         "DISABLE",
-        "DISABLE CP",
-        "turn a system switch off: without CP every motion ends at rest",
+        "DISABLE switch, ...",
+        "turn V+ system switches off (without CP every motion ends at rest)",
     ),
     (
         "BRAKE",
@@ -348,7 +348,8 @@ mod tests {
         for (word, ..) in STATEMENTS {
             assert!(
                 Kw::from_word(word).is_some_and(Kw::starts_statement)
-                    || crate::parser::MODE_STATEMENTS.contains(word),
+                    || crate::parser::MODE_STATEMENTS.contains(word)
+                    || crate::parser::VPLUS_STATEMENTS.contains(word),
                 "{word}"
             );
         }

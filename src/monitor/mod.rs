@@ -121,8 +121,6 @@ pub struct Session {
     /// (negative: without end).
     pub(crate) started: Option<(String, Vec<crate::interp::Value>)>,
     pub(crate) cycles_left: i64,
-    pub(crate) power: bool,
-    pub(crate) dry_run: bool,
     /// The joints at the start of a run, restored at its end under DRY.RUN.
     pub(crate) dry_start: Option<Vec<f64>>,
     color: bool,
@@ -144,8 +142,6 @@ impl Session {
             run: RunState::Idle,
             started: None,
             cycles_left: 0,
-            power: true,
-            dry_run: false,
             dry_start: None,
             color: options.color,
             quit: false,
@@ -355,19 +351,19 @@ impl Session {
                 self.warning(out, &with);
             }
         }
-        if errors > 0 {
-            // The syntax errors were counted above; this summary is not another error.
-            out.errors -= 1;
-            self.error(
-                out,
-                &MonitorError::NotLoaded {
-                    what: what.to_string(),
-                    count: errors,
-                    plural: if errors == 1 { "" } else { "s" },
-                },
-            );
-            return false;
-        }
+        let error_spans: Vec<crate::ast::Span> = parse
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.span)
+            .collect();
+        let has_error = |program: &crate::ast::Program| {
+            error_spans.iter().any(|span| {
+                span.start >= program.span.start
+                    && span.start < program.span.end.max(program.span.start + 1)
+            })
+        };
+        let mut broken = Vec::new();
         // A new program definition drops a stopped run of the old one.
         let defines_programs = parse
             .module
@@ -385,7 +381,19 @@ impl Session {
                         items: vec![Item::Program(program.clone())],
                         span: program.span,
                     };
-                    let text = crate::format::print_module(&single, source);
+                    // A program with syntax errors is kept as written (the formatter refuses
+                    // it), closed with `.END` if it had none, and is not executable.
+                    let text = if has_error(program) {
+                        let mut text = program.span.text(source).trim_end().to_string();
+                        if program.end.is_none() {
+                            text.push_str("\n.END");
+                        }
+                        text.push('\n');
+                        broken.push(program.name.text.to_ascii_lowercase());
+                        text
+                    } else {
+                        crate::format::print_module(&single, source)
+                    };
                     let stored = StoredProgram {
                         name: program.name.text.to_ascii_lowercase(),
                         key: program.name.key.clone(),
@@ -405,6 +413,24 @@ impl Session {
             }
         }
         self.rebuild_memory();
+        if errors > 0 {
+            // The syntax errors were counted above; this summary is not another error.
+            out.errors -= 1;
+            self.error(
+                out,
+                &MonitorError::NotExecutable {
+                    what: what.to_string(),
+                    count: errors,
+                    plural: if errors == 1 { "" } else { "s" },
+                    programs: if broken.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; not executable: {}", broken.join(", "))
+                    },
+                },
+            );
+            return false;
+        }
         true
     }
 
@@ -420,7 +446,7 @@ impl Session {
         }
         let parse = crate::parser::parse(&self.memory);
         self.engine
-            .replace_programs(&parse.module, &self.memory, MEMORY_NAME);
+            .replace_programs(&parse.module, &self.memory, MEMORY_NAME, &parse.diagnostics);
     }
 
     /// The program and step number (0 = the `.PROGRAM` line) of a line of the memory, and
@@ -474,7 +500,7 @@ impl Session {
             );
             return;
         }
-        if !self.power && is_motion(&stmt) {
+        if !self.power() && is_motion(&stmt) {
             self.error(out, &MonitorError::PowerOff);
             return;
         }
@@ -539,30 +565,53 @@ impl Session {
             .filter(|s| !s.is_empty())
             .collect();
         if names.is_empty() {
-            self.error(out, &bad(command, "which switch? POWER, DRY.RUN or CP"));
+            self.error(out, &bad(command, "which switch? POWER, DRY.RUN, ..."));
             return;
         }
         for name in names {
-            match command::resolve_switch(name) {
-                Some("POWER") => self.power = on,
-                // Continuous path: takes effect for the motions planned from now on.
-                Some("CP") => self.engine.controller_mut().set_cp(on),
-                Some(_) => {
-                    if self.run == RunState::Executing {
-                        self.error(out, &MonitorError::Busy { command: "DRY.RUN" });
-                        return;
+            use crate::sim::system::{Lookup, resolve_switch};
+            match resolve_switch(name) {
+                Lookup::Found(info) if info.name == "POWER" => {
+                    let line = self.engine.current_line().unwrap_or(0);
+                    if !self.engine.controller_mut().set_power(on, line) {
+                        let err = bad(command, "the emergency stop is pressed: power stays off");
+                        self.error(out, &err);
                     }
-                    self.dry_run = on;
                 }
-                None => {
+                Lookup::Found(info)
+                    if info.name == "DRY.RUN" && self.run == RunState::Executing =>
+                {
+                    self.error(out, &MonitorError::Busy { command: "DRY.RUN" });
+                    return;
+                }
+                Lookup::Found(info) => self
+                    .engine
+                    .controller_mut()
+                    .system_mut()
+                    .set_switch(info.name, None, on),
+                Lookup::Unknown => {
                     let err = bad(
                         command,
-                        format!("unknown switch `{name}` (POWER, DRY.RUN or CP)"),
+                        format!("unknown switch `{name}` (POWER, DRY.RUN, CP, ...)"),
                     );
+                    self.error(out, &err);
+                }
+                Lookup::Ambiguous(names) => {
+                    let err = bad(command, format!("`{name}` could be {}", names.join(", ")));
                     self.error(out, &err);
                 }
             }
         }
+    }
+
+    /// Robot power (the POWER switch).
+    pub(crate) fn power(&self) -> bool {
+        self.engine.controller().system().power()
+    }
+
+    /// The DRY.RUN switch.
+    pub(crate) fn dry_run(&self) -> bool {
+        self.engine.controller().system().switch("DRY.RUN", None)
     }
 
     fn help(&mut self, args: &str, out: &mut Output) {

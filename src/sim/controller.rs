@@ -51,8 +51,11 @@ use crate::trajectory::{
 };
 
 // The controller's side of the cell's world: accessors and the world's events.
+#[path = "controller_system.rs"]
+mod system_state;
 #[path = "controller_world.rs"]
 mod world;
+pub use system_state::MotionPhase;
 use world::geometry_of;
 
 /// Settings of a controller that do not change during a run.
@@ -105,6 +108,10 @@ pub struct MotionSettings {
     pub accel: f64,
     /// Deceleration, percent.
     pub decel: f64,
+    /// `ACCEL (profile)`: 0 is V+'s square-wave acceleration (the planner's trapezoidal
+    /// velocity); 1..8 are V+'s defined jerk-limited profiles, all planned with the smooth
+    /// quintic law (continuous acceleration). RPL starts at 0.
+    pub profile: i64,
     /// LEFTY, RIGHTY, ... for the next joint motion to a pose.
     pub config: ConfigRequest,
     /// `FINE ALWAYS` (true, the default) or `COARSE ALWAYS`: the tolerance a motion that ends
@@ -136,6 +143,7 @@ impl Default for MotionSettings {
             monitor_speed: 100.0,
             accel: 100.0,
             decel: 100.0,
+            profile: 0,
             config: ConfigRequest::default(),
             fine: true,
             fine_once: None,
@@ -286,12 +294,19 @@ pub struct Controller {
     settling: Option<Settling>,
     /// The first servo failure of the run.
     servo_fault: Option<ServoError>,
-    /// The CP system switch (ENABLE/DISABLE CP): on by default.
-    cp_switch: bool,
     /// The next motion, planned to blend out of the active one.
     queued: Option<QueuedMotion>,
     /// A queued motion that had to start from rest and could not be planned there.
     queued_failure: Option<(u64, MotionError)>,
+    /// Power, calibration, the emergency stop, the system switches and parameters.
+    system: crate::sim::system::SystemState,
+    /// Scripted controller events, in time order, and how many have been applied.
+    controller_script: Vec<crate::cell::ControllerEvent>,
+    controller_applied: usize,
+    /// A power loss while the arm moved, not yet taken by the interpreter.
+    power_fault: Option<crate::sim::system::PowerFault>,
+    /// Where the last motion is (STATE(2)).
+    motion_phase: MotionPhase,
 }
 
 impl Controller {
@@ -326,9 +341,13 @@ impl Controller {
             servo: None,
             settling: None,
             servo_fault: None,
-            cp_switch: true,
             queued: None,
             queued_failure: None,
+            system: Default::default(),
+            controller_script: Vec::new(),
+            controller_applied: 0,
+            power_fault: None,
+            motion_phase: MotionPhase::None,
         }
     }
 
@@ -515,6 +534,7 @@ impl Controller {
     /// input script.
     pub fn set_cell(&mut self, cell: Cell) {
         self.set_input_script(cell.events.clone());
+        self.set_controller_start(cell.controller, cell.controller_events.clone());
         self.world = World::new(&cell, geometry_of(&self.options.gripper));
         self.collision = None;
         self.cell = cell;
@@ -644,6 +664,11 @@ impl Controller {
         };
         request.accel_percent = self.settings.accel;
         request.decel_percent = self.settings.decel;
+        request.profile = if self.settings.profile == 0 {
+            crate::trajectory::Profile::Trapezoid
+        } else {
+            crate::trajectory::Profile::Quintic
+        };
         request.config = self.settings.config;
         request
     }
@@ -662,6 +687,7 @@ impl Controller {
         if let Some(active) = &mut self.active {
             active.request = Some(request.clone());
         }
+        self.motion_phase = MotionPhase::Moving;
         Ok(())
     }
 
@@ -695,6 +721,11 @@ impl Controller {
     /// Brakes the motion in progress and records a `stop` event with `reason`.
     pub fn abort_motion(&mut self, reason: &str, line: u32) {
         if self.is_moving() {
+            self.motion_phase = if matches!(reason, "reacti" | "brake") {
+                MotionPhase::Braked
+            } else {
+                MotionPhase::Halted
+            };
             self.stop_motion();
             self.record(
                 line,
@@ -713,6 +744,10 @@ impl Controller {
         if self.inputs_applied < self.input_script.len() {
             let at = self.motion_line().unwrap_or(line);
             self.apply_scripted_inputs(at);
+        }
+        if self.controller_events_pending() {
+            let at = self.motion_line().unwrap_or(line);
+            self.apply_controller_events(at);
         }
         let mut finished = false;
         let monitor = self.settings.monitor_speed;

@@ -209,11 +209,12 @@ pub mod gripper;
 pub mod servo;
 pub mod signals;
 pub mod sink;
+pub mod system;
 mod timescale;
 mod trace_thread;
 
 pub use controller::{
-    Controller, ControllerOptions, MotionEnd, MotionError, MotionSettings, SettleMode,
+    Controller, ControllerOptions, MotionEnd, MotionError, MotionPhase, MotionSettings, SettleMode,
 };
 pub use gripper::{GripCommand, Gripper, GripperOptions};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};

@@ -92,6 +92,8 @@ impl Engine {
         stmt: &Stmt,
         line: u32,
     ) -> Result<Flow, RuntimeError> {
+        self.require_robot(true, stmt.span)?;
+        self.check_robot_ready(stmt.span)?;
         let at = self.position();
         let (kind, blame, speed) = match self.held_motion.take() {
             Some(held) if held.at == at => (held.kind, held.blame, held.speed),
@@ -255,7 +257,39 @@ impl Engine {
         Ok((kind, blame, speed))
     }
 
+    /// V+: a motion, and OPENI, CLOSEI, RELAXI and GRASP, need the robot attached to the task
+    /// (`attached`); the settings only that no other task has it.
+    fn require_robot(&self, attached: bool, span: crate::ast::Span) -> Result<(), RuntimeError> {
+        let ok = if attached {
+            self.owns_robot()
+        } else {
+            self.robot_is_ours()
+        };
+        if ok {
+            return Ok(());
+        }
+        Err(RuntimeError::new(
+            RuntimeErrorKind::NotAttached {
+                task: self.current_task,
+                owner: match self.robot_owner {
+                    Some(owner) => format!(", it is attached to task {owner}"),
+                    None => ", nobody has it attached".into(),
+                },
+            },
+            span,
+        ))
+    }
+
     pub(crate) fn setting(&mut self, stmt: &Stmt, line: u32) -> Result<Flow, RuntimeError> {
+        let immediate = matches!(
+            &stmt.kind,
+            StmtKind::Grasp { .. }
+                | StmtKind::Gripper {
+                    op: GripperOp::OpenI | GripperOp::CloseI | GripperOp::RelaxI,
+                    ..
+                }
+        );
+        self.require_robot(immediate, stmt.span)?;
         match &stmt.kind {
             StmtKind::Speed {
                 speed,
@@ -301,7 +335,15 @@ impl Engine {
                     settings.speed_once = Some(setting);
                 }
             }
-            StmtKind::Accel { accel, decel } => {
+            StmtKind::Accel {
+                profile,
+                accel,
+                decel,
+            } => {
+                let profile = match profile {
+                    Some(e) => Some(self.whole(e, "ACCEL profile")?),
+                    None => None,
+                };
                 let a = match accel {
                     Some(e) => Some(self.eval_real(e, "ACCEL")?),
                     None => None,
@@ -311,6 +353,14 @@ impl Engine {
                     None => None,
                 };
                 let settings = self.controller.settings_mut();
+                // V+ profiles are 0..8; one that is not defined is profile 0.
+                if let Some(profile) = profile {
+                    settings.profile = if (0..=8).contains(&profile) {
+                        profile
+                    } else {
+                        0
+                    };
+                }
                 // V+ clamps out-of-range percentages; zero or less would never move.
                 if let Some(a) = a {
                     settings.accel = a.clamp(1.0, 100.0);
@@ -409,12 +459,6 @@ impl Engine {
                     *once = Some(on);
                 }
             }
-            StmtKind::Switch { enable, switches } => {
-                for name in switches {
-                    self.set_switch(name, *enable)?;
-                }
-            }
-            StmtKind::Brake => self.controller.brake(line),
             StmtKind::Gripper { op, width } => {
                 let width = match width {
                     Some(e) => Some(self.eval_real(e, "gripper width")?),
@@ -432,7 +476,12 @@ impl Engine {
                     }
                     _ => {
                         self.controller.grip_now(command, line);
-                        return Ok(Flow::Wait(Wait::Gripper));
+                        // V+: the motions wait HAND.TIME for the hand to act; RPL's jaws take
+                        // their own time too, and the longer of the two counts.
+                        let hand_time = self.controller.system().parameter("HAND.TIME");
+                        let periods = (hand_time / self.controller.dt() - 1e-9).ceil().max(0.0);
+                        let until_tick = self.controller.ticks() + periods as u64;
+                        return Ok(Flow::Wait(Wait::Gripper { until_tick }));
                     }
                 }
             }
@@ -449,13 +498,4 @@ impl Engine {
         }
         Ok(Flow::Next)
     }
-}
-
-/// `DETACH` with no logical unit or unit 0 (the robot): V+ waits for the motion to stop.
-pub(crate) fn detaches_the_robot(operands: &str) -> bool {
-    let unit: String = operands
-        .chars()
-        .filter(|c| !c.is_whitespace() && !matches!(c, '(' | ')'))
-        .collect();
-    unit.is_empty() || unit == "0"
 }

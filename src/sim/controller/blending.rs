@@ -69,25 +69,28 @@ pub(super) struct QueuedMotion {
 
 impl Controller {
     /// The CP system switch: whether consecutive motions blend (on by default).
+    /// The switch is the system state's `CP` (`crate::sim::system`), so ENABLE, DISABLE and
+    /// SWITCH, from programs and the monitor, all set and read this one switch.
     pub fn cp_enabled(&self) -> bool {
-        self.cp_switch
+        self.system.switch("CP", None)
     }
 
     /// `ENABLE CP` / `DISABLE CP`. Disabled, every motion ends at rest, whatever CPON says;
     /// a blend already planned still takes place.
     pub fn set_cp(&mut self, on: bool) {
-        self.cp_switch = on;
+        self.system.set_switch("CP", None, on);
     }
 
     /// How the next motion will end, taking the one-shot CPON/CPOFF, FINE/COARSE and
     /// NULL/NONULL.
     pub(super) fn take_motion_end(&mut self) -> MotionEnd {
+        let cp_switch = self.cp_enabled();
         let settings = &mut self.settings;
         let cp = settings.cp_once.take().unwrap_or(settings.cp);
         let fine = settings.fine_once.take().unwrap_or(settings.fine);
         let null = settings.null_once.take().unwrap_or(settings.null);
         MotionEnd {
-            blend_out: self.cp_switch && cp,
+            blend_out: cp_switch && cp,
             settle: SettleMode {
                 fine,
                 percent: if fine {
@@ -116,7 +119,7 @@ impl Controller {
     /// progress ([`Controller::queue_motion`]): the CP switch on, a motion in progress that
     /// may be blended out of, on its planned clock, and none queued yet.
     pub fn can_queue(&self) -> bool {
-        self.cp_switch
+        self.cp_enabled()
             && self.queued.is_none()
             && self.settling.is_none()
             && self.active.as_ref().is_some_and(|active| {
@@ -263,6 +266,7 @@ impl Controller {
                 if let Some(active) = &mut self.active {
                     active.request = Some(queued.request);
                 }
+                self.motion_phase = super::MotionPhase::Moving;
             }
             Err(err) => self.queued_failure = Some((queued.id, err.into())),
         }
