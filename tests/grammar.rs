@@ -5,7 +5,9 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use rpl::lexer::Kw;
-use rpl::parser::{Builtin, IO_STATEMENTS, UNSUPPORTED_STATEMENTS, VPLUS_STATEMENTS};
+use rpl::parser::{
+    Builtin, IO_STATEMENTS, MODE_STATEMENTS, UNSUPPORTED_STATEMENTS, VPLUS_STATEMENTS,
+};
 
 struct Grammar {
     /// Rule name -> right-hand side.
@@ -141,6 +143,7 @@ fn every_keyword_and_built_in_of_the_parser_is_in_the_grammar() {
         .iter()
         .chain(VPLUS_STATEMENTS)
         .chain(IO_STATEMENTS)
+        .chain(MODE_STATEMENTS)
     {
         assert!(
             grammar.terminals.contains(*word),
@@ -181,6 +184,7 @@ fn every_word_in_the_grammar_is_known_to_the_parser() {
         let known = Kw::from_word(terminal).is_some()
             || Builtin::lookup(terminal).is_some()
             || UNSUPPORTED_STATEMENTS.contains(&terminal.as_str())
+            || MODE_STATEMENTS.contains(&terminal.as_str())
             || VPLUS_STATEMENTS.contains(&terminal.as_str())
             || IO_STATEMENTS.contains(&terminal.as_str())
             || soft_words.contains(&terminal.as_str())

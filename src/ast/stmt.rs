@@ -270,6 +270,9 @@ pub enum StmtKind {
         tolerance: Option<Expr>,
         always: bool,
     },
+    /// `CPON`, `CPOFF`, `NULL`, `NONULL` `[ALWAYS]` (V+): continuous path and servo nulling
+    /// for the next motion, or with ALWAYS every one.
+    MotionMode { mode: MotionMode, always: bool },
 
     // ---- gripper ----
     /// `OPEN [w]`, `CLOSE [w]`, `OPENI [w]`, `CLOSEI [w]`, `RELAX`, `RELAXI`.
@@ -399,6 +402,31 @@ pub enum StmtKind {
     /// A line (or the opening line of a block) that could not be parsed; the error was
     /// reported. `body` keeps the statements of a broken block so they are not lost.
     Error { body: Vec<Stmt> },
+}
+
+/// What `CPON`, `CPOFF`, `NULL` and `NONULL` set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MotionMode {
+    /// `CPON`: the motion may blend into the next (continuous path).
+    CpOn,
+    /// `CPOFF`: the motion ends at rest.
+    CpOff,
+    /// `NULL`: at rest, wait for the servos to settle (within FINE or COARSE).
+    Null,
+    /// `NONULL`: do not wait for them.
+    NoNull,
+}
+
+impl MotionMode {
+    /// The statement word.
+    pub fn word(self) -> &'static str {
+        match self {
+            MotionMode::CpOn => "CPON",
+            MotionMode::CpOff => "CPOFF",
+            MotionMode::Null => "NULL",
+            MotionMode::NoNull => "NONULL",
+        }
+    }
 }
 
 /// The V+ statements of [`StmtKind::System`] (V+ Language Reference Guide, under each name).

@@ -290,6 +290,13 @@ fn simple_stmt(kind: &StmtKind) -> String {
                 word
             }
         }
+        StmtKind::MotionMode { mode, always } => {
+            if *always {
+                format!("{} ALWAYS", mode.word())
+            } else {
+                mode.word().to_string()
+            }
+        }
         StmtKind::Gripper { op, width } => {
             let word = match op {
                 GripperOp::Open => "OPEN",

@@ -343,6 +343,7 @@ impl Shift {
             StmtKind::Empty
             | StmtKind::Break
             | StmtKind::Config(_)
+            | StmtKind::MotionMode { .. }
             | StmtKind::Return
             | StmtKind::Pause
             | StmtKind::Halt

@@ -153,6 +153,11 @@ impl Session {
         &self.engine
     }
 
+    /// The engine, to attach trace and event sinks or put the arm in a cell.
+    pub fn engine_mut(&mut self) -> &mut Engine {
+        &mut self.engine
+    }
+
     /// The prompt V+ shows now: `.` idle, `*` while a program executes; while a program is
     /// being entered, the number of the next step and `?`; while teaching, the next point.
     pub fn prompt(&self) -> String {

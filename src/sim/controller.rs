@@ -40,6 +40,10 @@ use crate::sim::timescale::{Lookahead, TimeScale};
 use crate::sim::{Event, EventKind, OutputError, ServoColumns, TraceSample};
 mod servoed;
 use servoed::Settling;
+// Continuous-path blending: the CP switch, the queued next motion and the switch into it.
+mod blending;
+use blending::QueuedMotion;
+pub use blending::{MotionEnd, SettleMode};
 
 use crate::trajectory::{
     MotionKind, MotionRequest, PlanError, PlanOptions, Sample, Samples, SpeedSetting, Trajectory,
@@ -110,9 +114,25 @@ pub struct MotionSettings {
     pub profile: i64,
     /// LEFTY, RIGHTY, ... for the next joint motion to a pose.
     pub config: ConfigRequest,
-    /// FINE (true, the default) or COARSE, kept for the checker and the REPL; every motion
-    /// ends exactly at its target in the simulation.
+    /// `FINE ALWAYS` (true, the default) or `COARSE ALWAYS`: the tolerance a motion that ends
+    /// at rest settles to under a servo (`--servo pid`); under the ideal servo every motion
+    /// ends exactly on its target.
     pub fine: bool,
+    /// `FINE` or `COARSE` without ALWAYS: the next motion only.
+    pub fine_once: Option<bool>,
+    /// `FINE n` / `COARSE n`: the tolerances, percent of the standard ones (default 100).
+    pub fine_percent: f64,
+    pub coarse_percent: f64,
+    /// `CPON ALWAYS` (true, the default) / `CPOFF ALWAYS`: whether a motion may be blended
+    /// into the next (with the CP switch on, see [`Controller::cp_enabled`]).
+    pub cp: bool,
+    /// `CPON` / `CPOFF` without ALWAYS: the next motion only.
+    pub cp_once: Option<bool>,
+    /// `NULL ALWAYS` (true, the default) / `NONULL ALWAYS`: whether a motion that ends at
+    /// rest waits for the servos to settle.
+    pub null: bool,
+    /// `NULL` / `NONULL` without ALWAYS: the next motion only.
+    pub null_once: Option<bool>,
 }
 
 impl Default for MotionSettings {
@@ -126,6 +146,13 @@ impl Default for MotionSettings {
             profile: 0,
             config: ConfigRequest::default(),
             fine: true,
+            fine_once: None,
+            fine_percent: 100.0,
+            coarse_percent: 100.0,
+            cp: true,
+            cp_once: None,
+            null: true,
+            null_once: None,
         }
     }
 }
@@ -134,6 +161,19 @@ impl MotionSettings {
     /// The speed the next motion will run at (program speed, before the monitor speed).
     pub fn next_speed(&self) -> SpeedSetting {
         self.speed_once.unwrap_or(self.speed_always)
+    }
+
+    /// The V+ state at the start of a program: `FINE 100 ALWAYS`, `CPON ALWAYS`,
+    /// `NULL ALWAYS` (SPEED is the engine's; the CP switch is the controller's).
+    pub fn reset_motion_modes(&mut self) {
+        self.fine = true;
+        self.fine_once = None;
+        self.fine_percent = 100.0;
+        self.coarse_percent = 100.0;
+        self.cp = true;
+        self.cp_once = None;
+        self.null = true;
+        self.null_once = None;
     }
 }
 
@@ -154,11 +194,18 @@ struct ActiveMotion {
     /// The plan ahead of τ, read once the clock runs faster than planned.
     lookahead: Lookahead,
     line: u32,
+    /// How it ends: whether a next motion may blend out of it, how it settles.
+    end: MotionEnd,
+    /// The joints where it ends, once asked for (a Cartesian motion solves them).
+    final_joints: Option<Vec<f64>>,
+    /// The request it was planned by from rest, so that a blend may plan it again while its
+    /// clock is at 0 (`None` for a stop or a motion entered by a blend).
+    request: Option<MotionRequest>,
 }
 
 impl ActiveMotion {
     /// The motion, unless it has no sample after t = 0.
-    fn new(trajectory: Trajectory, line: u32, clock: TimeScale) -> Option<Self> {
+    fn new(trajectory: Trajectory, line: u32, clock: TimeScale, end: MotionEnd) -> Option<Self> {
         let mut samples = trajectory.samples();
         let mut sample = Sample::empty();
         // The sample at t = 0 is the state the arm is already in.
@@ -175,6 +222,9 @@ impl ActiveMotion {
             clock,
             lookahead: Lookahead::default(),
             line,
+            end,
+            final_joints: None,
+            request: None,
         })
     }
 
@@ -244,6 +294,10 @@ pub struct Controller {
     settling: Option<Settling>,
     /// The first servo failure of the run.
     servo_fault: Option<ServoError>,
+    /// The next motion, planned to blend out of the active one.
+    queued: Option<QueuedMotion>,
+    /// A queued motion that had to start from rest and could not be planned there.
+    queued_failure: Option<(u64, MotionError)>,
     /// Power, calibration, the emergency stop, the system switches and parameters.
     system: crate::sim::system::SystemState,
     /// Scripted controller events, in time order, and how many have been applied.
@@ -287,6 +341,8 @@ impl Controller {
             servo: None,
             settling: None,
             servo_fault: None,
+            queued: None,
+            queued_failure: None,
             system: Default::default(),
             controller_script: Vec::new(),
             controller_applied: 0,
@@ -368,6 +424,7 @@ impl Controller {
     /// Places the arm at `q` at rest (the REPL's teaching; tests). Drops any motion.
     pub fn set_joints(&mut self, q: Vec<f64>) {
         self.active = None;
+        self.queued = None;
         self.tool_pose = forward(&self.effective, &q);
         if let Some(servo) = &mut self.servo {
             servo.reset(&q);
@@ -589,6 +646,16 @@ impl Controller {
                 });
             }
         }
+        let request = self.request_for(kind, speed);
+        self.start_request(&request, line)?;
+        self.settings.speed_once = None;
+        self.settings.config = ConfigRequest::default();
+        Ok(())
+    }
+
+    /// The request for a motion of `kind` at program speed `speed` with the current settings
+    /// (the monitor speed applied).
+    fn request_for(&self, kind: MotionKind, speed: SpeedSetting) -> MotionRequest {
         let monitor = self.settings.monitor_speed / 100.0;
         let mut request = MotionRequest::new(kind);
         request.speed = SpeedSetting {
@@ -603,10 +670,7 @@ impl Controller {
             crate::trajectory::Profile::Quintic
         };
         request.config = self.settings.config;
-        self.start_request(&request, line)?;
-        self.settings.speed_once = None;
-        self.settings.config = ConfigRequest::default();
-        Ok(())
+        request
     }
 
     /// Plans `request` from the current joints with the effective robot and starts it.
@@ -618,7 +682,11 @@ impl Controller {
         }
         let clock = TimeScale::new(self.settings.monitor_speed);
         self.servo_motion_start(&trajectory);
-        self.active = ActiveMotion::new(trajectory, line, clock);
+        let end = self.take_motion_end();
+        self.active = ActiveMotion::new(trajectory, line, clock, end);
+        if let Some(active) = &mut self.active {
+            active.request = Some(request.clone());
+        }
         self.motion_phase = MotionPhase::Moving;
         Ok(())
     }
@@ -627,18 +695,25 @@ impl Controller {
     /// planner's stop). The stop itself takes control periods; `is_moving` stays true until
     /// the arm is at rest. Used for UNTIL, REACTI and abort.
     pub fn stop_motion(&mut self) {
+        // A motion queued to blend out of this one is dropped with it.
+        self.queued = None;
         if let Some(active) = self.active.take() {
             let rate = active.clock.rate();
+            // A stop ends at rest, and settles as the motion it stops would have.
+            let end = MotionEnd {
+                blend_out: false,
+                ..active.end
+            };
             self.active = if rate > 1.0 {
                 // Faster than planned: the stop starts at the arm's actual velocity (rate
                 // times the plan's) and brakes at its own planned pace.
                 let stop = active.trajectory.stop_from_scaled(active.elapsed, rate);
                 let clock = TimeScale::new(self.settings.monitor_speed);
-                ActiveMotion::new(stop, active.line, clock)
+                ActiveMotion::new(stop, active.line, clock, end)
             } else {
                 // The stop runs on the motion's clock: it starts at the arm's actual velocity.
                 let stop = active.trajectory.stop_from(active.elapsed);
-                ActiveMotion::new(stop, active.line, active.clock)
+                ActiveMotion::new(stop, active.line, active.clock, end)
             };
         }
     }
@@ -718,156 +793,18 @@ impl Controller {
         self.write_sample(line);
         if finished {
             self.active = None;
+            // A blend starts before the motion it leaves ends; a queued motion still here
+            // could not be entered (BRAKE, a monitor speed change) and starts from rest.
+            if self.queued.is_some() && self.settling.is_none() {
+                self.start_queued_from_rest();
+            }
+        } else if self.queued.is_some() && self.active.is_some() {
+            self.enter_queued();
+        } else if self.queued.is_some() && self.settling.is_none() {
+            self.start_queued_from_rest();
         }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::trans;
-    use crate::robot::builtin_robot;
-
-    fn puma() -> Controller {
-        Controller::new(
-            builtin_robot("puma560").unwrap(),
-            ControllerOptions::default(),
-        )
-    }
-
-    fn run_out(c: &mut Controller) -> u64 {
-        let mut periods = 0;
-        while c.is_moving() {
-            c.tick(0);
-            periods += 1;
-        }
-        periods
-    }
-
-    #[test]
-    fn a_one_shot_speed_is_used_once() {
-        let mut c = puma();
-        c.settings_mut().speed_once = Some(SpeedSetting {
-            percent: 50.0,
-            mmps: None,
-        });
-        let mut q = c.joints().to_vec();
-        q[0] += 30.0;
-        c.start_motion(MotionKind::Joint { target: q.clone() }, 1)
-            .unwrap();
-        assert!(c.settings().speed_once.is_none());
-        // 50 % of 100 deg/s with 300 deg/s²: 30/50 + 50/300 = 0.7667 s → 192 periods.
-        assert_eq!(run_out(&mut c), 192);
-        q[0] -= 30.0;
-        c.start_motion(MotionKind::Joint { target: q }, 2).unwrap();
-        // Full speed: a triangle, 2·sqrt(30/300) = 0.6325 s → 159 periods.
-        assert_eq!(run_out(&mut c), 159);
-        assert_eq!(c.motions(), 2);
-        assert!((c.time() - 351.0 * 0.004).abs() < 1e-12);
-    }
-
-    #[test]
-    fn the_tool_transformation_moves_here_along_the_flange_z() {
-        let mut c = puma();
-        let flange = c.here();
-        c.set_tool(trans(0.0, 0.0, 100.0, 0.0, 0.0, 0.0));
-        let with_tool = c.here();
-        let offset = with_tool.translation.vector - flange.translation.vector;
-        let flange_z = flange.rotation * nalgebra::Vector3::z();
-        assert!((offset - flange_z * 100.0).norm() < 1e-9);
-        // A location is reached by the tool point: plan to it and check HERE.
-        let target = trans(550.0, -100.0, 300.0, 0.0, 180.0, 0.0);
-        c.start_motion(MotionKind::JointToPose { target }, 1)
-            .unwrap();
-        run_out(&mut c);
-        let error = (c.here().to_homogeneous() - target.to_homogeneous())
-            .abs()
-            .max();
-        assert!(error < 1e-6, "{error}");
-    }
-
-    #[test]
-    fn a_pending_grip_acts_when_the_next_motion_starts() {
-        let mut c = puma();
-        c.grip_at_next_motion(GripCommand::To(0.0));
-        c.tick(0);
-        assert_eq!(c.gripper().opening(), 80.0);
-        let mut q = c.joints().to_vec();
-        q[5] += 90.0;
-        c.start_motion(MotionKind::Joint { target: q }, 1).unwrap();
-        assert!(c.gripper().is_moving());
-        c.tick(1);
-        assert!((c.gripper().opening() - 79.6).abs() < 1e-9);
-    }
-
-    #[test]
-    fn a_straight_line_refuses_a_configuration_change_and_keeps_the_request() {
-        let mut c = puma();
-        let start = trans(500.0, -150.0, 300.0, 0.0, 180.0, 0.0);
-        c.start_motion(MotionKind::JointToPose { target: start }, 1)
-            .unwrap();
-        run_out(&mut c);
-        c.settings_mut().config.shoulder = Some(crate::kinematics::Shoulder::Lefty);
-        let target = trans(500.0, 0.0, 300.0, 0.0, 180.0, 0.0);
-        let err = c.start_motion(MotionKind::Line { target }, 2).unwrap_err();
-        assert!(matches!(
-            err,
-            MotionError::IllegalConfigurationChange { .. }
-        ));
-        assert_eq!(c.motions(), 1);
-        assert!(!c.is_moving());
-    }
-
-    #[test]
-    fn scripted_inputs_switch_at_their_period() {
-        let mut c = puma();
-        // dt = 4 ms; an event applies at the first period whose time + dt/2 is past its t:
-        // t = 0.004 at period 1 (0.006 > 0.004); t = 0.010 not at period 2 (0.010 is not past
-        // 0.010) but at period 3 (0.014).
-        c.set_input_script(vec![
-            ScriptedInput {
-                t: 0.010,
-                signal: 1001,
-                on: true,
-            },
-            ScriptedInput {
-                t: 0.004,
-                signal: 1002,
-                on: true,
-            },
-        ]);
-        c.tick(0);
-        assert!(
-            c.signals().is_on(1002),
-            "t = 0.004 applies at the first period"
-        );
-        assert!(!c.signals().is_on(1001));
-        c.tick(0);
-        assert!(!c.signals().is_on(1001), "not yet at t = 0.008");
-        c.tick(0);
-        assert!(c.signals().is_on(1001), "at t = 0.012");
-    }
-
-    #[test]
-    fn stopping_brakes_within_the_joint_limits() {
-        let mut c = puma();
-        let mut q = c.joints().to_vec();
-        q[0] += 90.0;
-        c.start_motion(MotionKind::Joint { target: q }, 1).unwrap();
-        for _ in 0..100 {
-            c.tick(1);
-        }
-        let mut previous = c.joints()[0];
-        let mut speed = f64::INFINITY;
-        c.stop_motion();
-        while c.is_moving() {
-            c.tick(1);
-            let now = c.joints()[0];
-            speed = (now - previous) / 0.004;
-            assert!(speed.abs() <= 100.0 + 1e-9);
-            previous = now;
-        }
-        assert!(speed.abs() < 2.0, "ends at rest: {speed}");
-        assert!(previous < 90.0);
-    }
-}
+mod tests;

@@ -198,7 +198,9 @@ pub mod sink;
 pub mod system;
 mod timescale;
 
-pub use controller::{Controller, ControllerOptions, MotionError, MotionPhase, MotionSettings};
+pub use controller::{
+    Controller, ControllerOptions, MotionEnd, MotionError, MotionPhase, MotionSettings, SettleMode,
+};
 pub use gripper::{GripCommand, Gripper, GripperOptions};
 pub use pacing::{PaceReport, Pacer};
 pub use servo::{JointServo, Servo, ServoError, ServoMode};

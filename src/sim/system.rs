@@ -52,7 +52,9 @@ pub const SWITCHES: &[SwitchInfo] = &[
     switch(
         "CP",
         true,
-        Flag("continuous-path blending is issue 16's; the switch is kept for SWITCH(CP)"),
+        Modelled(
+            "continuous-path motion: consecutive motions blend; disabled, every motion ends at rest",
+        ),
     ),
     switch(
         "DECEL.100",

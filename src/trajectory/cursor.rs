@@ -124,6 +124,27 @@ impl Replay {
     }
 }
 
+impl CartesianMotion {
+    /// How many of the first samples (after the start) the check pass's replay holds for the
+    /// motion's time law: 0 when it has none for it.
+    pub(crate) fn replayed_samples(&self, dof: usize) -> usize {
+        let replay = &self.replay;
+        let valid = replay.law == Some(self.law)
+            && replay.joints.len() == replay.len() * dof
+            && replay.states.len() == replay.len();
+        if valid { replay.len() } else { 0 }
+    }
+
+    /// The joints of sample `index` (1 ..= [`CartesianMotion::replayed_samples`]) as the check
+    /// pass solved them, the very ones stepping the motion gives.
+    pub(crate) fn replayed_joints(&self, index: usize, dof: usize) -> Option<&[f64]> {
+        if index == 0 || index > self.replayed_samples(dof) {
+            return None;
+        }
+        self.replay.joints.get((index - 1) * dof..index * dof)
+    }
+}
+
 /// What [`CartesianCursor::advance`] tells of a sample besides its joints and derivatives.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Step {
@@ -206,6 +227,28 @@ impl<M: Deref<Target = CartesianMotion>, R: Deref<Target = Robot>> CartesianCurs
     /// What a [`CartesianCursor::recording`] cursor recorded.
     pub fn into_recording(self) -> Replay {
         self.recording.unwrap_or_default()
+    }
+
+    /// A cursor at sample `index` of the motion's [`Replay`] (1 ..= its length) in the state
+    /// stepping it from the start through `index` samples leaves it in (the replay's knots are
+    /// the ones stepping gives, and no configuration is checked within the replay), without
+    /// stepping: `None` when the replay does not hold that sample.
+    pub fn in_replay(motion: M, robot: R, dt: f64, index: usize) -> Option<Self> {
+        if index == 0 || index > motion.replayed_samples(robot.dof()) {
+            return None;
+        }
+        let start = motion.start_q.clone();
+        let mut cursor = Self::starting_at(motion, robot, dt, 0, start);
+        cursor.replaying = true;
+        let previous = if index == 1 {
+            cursor.current.take()
+        } else {
+            cursor.replayed(index - 1)
+        };
+        cursor.current = cursor.replayed(index);
+        cursor.previous = previous;
+        cursor.index = index;
+        Some(cursor)
     }
 
     /// A cursor whose first sample is `index`, with joints `q` there (the start or a checkpoint).

@@ -130,7 +130,8 @@ impl Engine {
                 Ok(Flow::Next)
             }
             SystemStmt::Brake => {
-                self.controller.abort_motion("brake", line);
+                // A motion queued to blend out of the one braked starts from where it stops.
+                self.controller.brake(line);
                 Ok(Flow::Next)
             }
             SystemStmt::EStop => {

@@ -5,6 +5,7 @@ mod controller_state;
 mod eval;
 mod io;
 mod motion;
+pub(crate) use motion::HeldMotion;
 mod special;
 pub(crate) mod system;
 mod wait;
@@ -328,6 +329,7 @@ impl Engine {
             | StmtKind::Tool { .. }
             | StmtKind::Base { .. }
             | StmtKind::Tolerance { .. }
+            | StmtKind::MotionMode { .. }
             | StmtKind::Gripper { .. }
             | StmtKind::Grasp { .. } => self.setting(stmt, line),
             StmtKind::Signal { signals } => {
