@@ -3,6 +3,7 @@
 //! See `ARCHITECTURE.md` for the map of the modules.
 
 pub mod ast;
+pub mod bounds;
 pub mod cell;
 pub mod check;
 pub mod cli;

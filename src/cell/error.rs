@@ -108,6 +108,39 @@ pub enum CellFileError {
         help: String,
     },
 
+    /// A number outside its documented physical range (`cell::ranges`).
+    #[error("{file}: {field} is out of range: {reason}")]
+    #[diagnostic(code(rpl::cell::out_of_range))]
+    OutOfRange {
+        file: Arc<str>,
+        field: String,
+        /// The value (readable: `1e308`, not 309 digits) and the range it is outside of.
+        reason: String,
+        #[source_code]
+        src: CellSource,
+        #[label("out of range")]
+        span: SourceSpan,
+        #[help]
+        help: String,
+    },
+
+    /// More entries of one kind than a cell file may have (`cell::ranges`).
+    #[error("{file}: {count} [[{what}]] entries, more than the {max} a cell file may have")]
+    #[diagnostic(
+        code(rpl::cell::too_many),
+        help("a cell holds at most 1000 boxes, 1000 obstacles, 1000 sensors and 10000 events")
+    )]
+    TooMany {
+        file: Arc<str>,
+        what: String,
+        count: usize,
+        max: usize,
+        #[source_code]
+        src: CellSource,
+        #[label("entry {} and the ones after it are too many", max + 1)]
+        span: SourceSpan,
+    },
+
     /// An input signal number outside 1001..1999.
     #[error("{file}: {field} is {signal}, not an input signal")]
     #[diagnostic(

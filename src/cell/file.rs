@@ -137,6 +137,7 @@ pub fn parse_cell(text: &str, file_name: &str) -> Result<Cell, CellFileError> {
         text,
         file: Arc::from(file_name),
         meaning,
+        range: super::ranges::of_key,
     };
     let root = DeTable::parse(text).map_err(|err| CellFileError::Syntax {
         file: ctx.file.clone(),

@@ -18,6 +18,7 @@ mod colour;
 mod error;
 mod file;
 mod layout;
+pub mod ranges;
 mod rules;
 mod walk;
 

@@ -10,6 +10,7 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 use super::error::{CellFileError, CellSource};
+use crate::bounds::Range as Bound;
 use crate::suggest::nearest_key;
 
 pub(super) type Value<'i> = Spanned<DeValue<'i>>;
@@ -48,6 +49,8 @@ pub(super) struct Ctx<'a> {
     pub file: Arc<str>,
     /// What a key means, as a help line.
     pub meaning: fn(&str) -> &'static str,
+    /// The range of a key's numbers (`None`: any finite number).
+    pub range: fn(&str) -> Option<Bound>,
 }
 
 impl Ctx<'_> {
@@ -174,7 +177,21 @@ impl Ctx<'_> {
             _ => return Err(self.wrong_type(key, label, "a number", value)),
         };
         match parsed {
-            Some(n) if n.is_finite() => Ok(n),
+            // A number of the wrong sign for a positive quantity is left to the caller's
+            // clearer "must be positive" (`positive`, `non_negative`).
+            Some(n) if n.is_finite() => match (self.range)(key) {
+                Some(range) if !range.contains(n) && (n > 0.0 || range.min < 0.0) => {
+                    Err(CellFileError::OutOfRange {
+                        file: self.file.clone(),
+                        field: label.to_owned(),
+                        reason: range.refusal(n),
+                        src: self.src(),
+                        span: span(value.span()),
+                        help: (self.meaning)(key).to_owned(),
+                    })
+                }
+                _ => Ok(n),
+            },
             _ => Err(self.invalid(key, label, "not a finite number".to_owned(), value.span())),
         }
     }
@@ -316,6 +333,17 @@ impl Ctx<'_> {
             };
             return Err(self.wrong_type(key, &label, expected, value));
         };
+        let max = super::ranges::max_entries(key);
+        if let Some(first_extra) = array.get(max) {
+            return Err(CellFileError::TooMany {
+                file: self.file.clone(),
+                what: key.to_owned(),
+                count: array.len(),
+                max,
+                src: self.src(),
+                span: span(first_extra.span()),
+            });
+        }
         array
             .iter()
             .enumerate()

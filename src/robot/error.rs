@@ -171,6 +171,40 @@ pub enum RobotFileError {
         help: &'static str,
     },
 
+    /// A number outside its documented physical range (`robot::ranges`).
+    #[error("{file}: {field} is out of range: {reason}")]
+    #[diagnostic(code(rpl::robot::out_of_range))]
+    OutOfRange {
+        file: Arc<str>,
+        field: String,
+        /// The value (readable: `1e308`, not 309 digits) and the range it is outside of.
+        reason: String,
+        #[source_code]
+        src: RobotSource,
+        #[label("out of range")]
+        span: SourceSpan,
+        #[help]
+        help: &'static str,
+    },
+
+    /// More joints than RPL drives (`robot::MAX_JOINTS`).
+    #[error("{file}: the robot has {count} joints, more than the {max} a robot file may have")]
+    #[diagnostic(
+        code(rpl::robot::too_many_joints),
+        help(
+            "V+ drives a robot's joints from servo boards of 8 or 9 channels: model at most {max} joints"
+        )
+    )]
+    TooManyJoints {
+        file: Arc<str>,
+        count: usize,
+        max: usize,
+        #[source_code]
+        src: RobotSource,
+        #[label("joint {} and the ones after it are too many", max + 1)]
+        span: SourceSpan,
+    },
+
     /// The robot file could not be read.
     #[error("cannot read robot file `{path}`: {reason}")]
     #[diagnostic(code(rpl::robot::unreadable))]

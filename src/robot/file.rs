@@ -14,7 +14,9 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 use super::error::{RobotFileError, RobotSource};
+use super::ranges::{self, MAX_JOINTS};
 use super::{DhConvention, Joint, JointKind, Robot, ServoParams};
+use crate::bounds::Range as Bound;
 use crate::geometry::{Pose, rpy};
 use crate::suggest::nearest_key;
 
@@ -245,8 +247,37 @@ impl Ctx<'_> {
             _ => return Err(self.wrong_type(key, label, "a number", value)),
         };
         match parsed {
-            Some(n) if n.is_finite() => Ok(n),
+            Some(n) if n.is_finite() => {
+                self.within(key, label, n, ranges::of_key(key), value.span())?;
+                Ok(n)
+            }
             _ => Err(self.invalid(key, label, "not a finite number".to_owned(), value.span())),
+        }
+    }
+
+    /// `n`, read from `key` at `at`, within `range` (no range: any finite number).
+    fn within(
+        &self,
+        key: &str,
+        label: &str,
+        n: f64,
+        range: Option<Bound>,
+        at: Range<usize>,
+    ) -> Result<(), RobotFileError> {
+        match range {
+            // A number of the wrong sign for a positive quantity is left to the caller's
+            // clearer "must be positive" (`positive`, `non_negative`, `count`).
+            Some(range) if !range.contains(n) && (n > 0.0 || range.min < 0.0) => {
+                Err(RobotFileError::OutOfRange {
+                    file: self.file.clone(),
+                    field: label.to_owned(),
+                    reason: range.refusal(n),
+                    src: self.src(),
+                    span: span(at),
+                    help: meaning(key),
+                })
+            }
+            _ => Ok(()),
         }
     }
 
@@ -436,6 +467,15 @@ impl Ctx<'_> {
         if array.is_empty() {
             return Err(no_joints(value.span()));
         }
+        if let Some(first_extra) = array.get(MAX_JOINTS) {
+            return Err(RobotFileError::TooManyJoints {
+                file: self.file.clone(),
+                count: array.len(),
+                max: MAX_JOINTS,
+                src: self.src(),
+                span: span(first_extra.span()),
+            });
+        }
         array
             .iter()
             .enumerate()
@@ -503,12 +543,29 @@ impl Ctx<'_> {
                 DEFAULT_PRISMATIC_MAX_ACCELERATION,
             ),
         };
+        // The revolute ranges are narrower than the ones checked as the numbers were read.
+        let in_kind = |key: &str, n: f64, at: Range<usize>| {
+            self.within(key, &label(key), n, ranges::for_joint(key, kind), at)
+        };
+        if let Some(elements) = limits_value.get_ref().as_array() {
+            for (n, element) in limits.iter().zip(elements.iter()) {
+                in_kind("limits", *n, element.span())?;
+            }
+        }
         let max_velocity = match entry(table, "max_velocity") {
-            Some((_, v)) => self.positive("max_velocity", &label("max_velocity"), v)?,
+            Some((_, v)) => {
+                let n = self.positive("max_velocity", &label("max_velocity"), v)?;
+                in_kind("max_velocity", n, v.span())?;
+                n
+            }
             None => default_velocity,
         };
         let max_acceleration = match entry(table, "max_acceleration") {
-            Some((_, v)) => self.positive("max_acceleration", &label("max_acceleration"), v)?,
+            Some((_, v)) => {
+                let n = self.positive("max_acceleration", &label("max_acceleration"), v)?;
+                in_kind("max_acceleration", n, v.span())?;
+                n
+            }
             None => default_acceleration,
         };
         let servo = match entry(table, "servo") {

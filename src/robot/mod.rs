@@ -20,6 +20,7 @@ use crate::geometry::Pose;
 mod builtin;
 mod error;
 mod file;
+pub mod ranges;
 
 pub use builtin::{DEFAULT_ROBOT, builtin_names, builtin_robot, builtin_source, load_robot};
 pub use error::{RobotFileError, RobotSource};
@@ -27,6 +28,7 @@ pub use file::{
     DEFAULT_MAX_TOOL_SPEED, DEFAULT_PRISMATIC_MAX_ACCELERATION, DEFAULT_PRISMATIC_MAX_VELOCITY,
     DEFAULT_REVOLUTE_MAX_ACCELERATION, DEFAULT_REVOLUTE_MAX_VELOCITY, parse_robot,
 };
+pub use ranges::MAX_JOINTS;
 
 /// Which Denavit–Hartenberg convention the rows of a robot use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
