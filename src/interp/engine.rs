@@ -841,6 +841,18 @@ impl Engine {
             self.wait = None;
             return StepOutcome::Error(Box::new(err));
         }
+        if self.error_trap.is_some() && self.frames.len() >= self.options.max_call_depth {
+            // A trap that fails again (and re-arms itself) nests one frame per failure: the
+            // CALL depth limit ends it, as it ends any runaway recursion.
+            self.error_trap = None;
+            let depth = RuntimeError::new(
+                RuntimeErrorKind::RecursionDepth {
+                    limit: self.options.max_call_depth,
+                },
+                err.span,
+            );
+            return StepOutcome::Error(Box::new(self.fail(depth)));
+        }
         if let Some(trap) = self.error_trap.take()
             && let Some(program) = self.programs.get(&trap).cloned()
         {

@@ -102,7 +102,9 @@ pub enum RuntimeErrorKind {
     #[error("CALL depth limit {limit} exceeded")]
     #[diagnostic(
         code(rpl::runtime::recursion_depth),
-        help("a recursive program needs a condition that ends the recursion")
+        help(
+            "a recursive program needs a condition that ends the recursion; a REACTE handler that fails again is called again inside itself"
+        )
     )]
     RecursionDepth {
         /// The limit.

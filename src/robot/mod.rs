@@ -187,4 +187,69 @@ impl Robot {
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
+
+    /// Whether every number of the model lies within the robot-file ranges
+    /// ([`ranges`]), as every robot a file gives does; the first one outside, as a reason.
+    /// For models built in code: the planner refuses a robot that fails this, since its
+    /// kinematics could overflow.
+    pub fn check_numbers(&self) -> Result<(), String> {
+        use crate::bounds::Range;
+        let check = |what: String, n: f64, range: Range| {
+            if range.contains(n) {
+                Ok(())
+            } else {
+                Err(format!("{what} {}", range.refusal(n)))
+            }
+        };
+        if self.joints.is_empty() || self.joints.len() > MAX_JOINTS {
+            return Err(format!(
+                "{} joints (a robot has 1 to {MAX_JOINTS})",
+                self.joints.len()
+            ));
+        }
+        for (i, joint) in self.joints.iter().enumerate() {
+            let name = |key: &str| format!("joint {}'s {key}", i + 1);
+            check(name("a"), joint.a, ranges::LENGTH)?;
+            check(name("d"), joint.d, ranges::LENGTH)?;
+            check(name("alpha"), joint.alpha, ranges::ANGLE)?;
+            check(name("theta"), joint.theta, ranges::ANGLE)?;
+            for key in ["limits", "max_velocity", "max_acceleration"] {
+                let range = ranges::for_joint(key, joint.kind).unwrap_or(ranges::LENGTH);
+                let values: &[f64] = match key {
+                    "limits" => &joint.limits,
+                    "max_velocity" => std::slice::from_ref(&joint.max_velocity),
+                    _ => std::slice::from_ref(&joint.max_acceleration),
+                };
+                for &n in values {
+                    check(name(key), n, range)?;
+                }
+            }
+            if !(joint.limits[0] <= joint.limits[1]) {
+                return Err(format!("{} are reversed", name("limits")));
+            }
+        }
+        for (what, frame) in [("the base", &self.base), ("the tool", &self.tool)] {
+            for &n in frame.translation.vector.iter() {
+                check(format!("{what}'s xyz"), n, ranges::LENGTH)?;
+            }
+            if !frame.rotation.coords.iter().all(|c| c.is_finite()) {
+                return Err(format!("{what}'s rotation is not a number"));
+            }
+        }
+        check(
+            "max_tool_speed".to_string(),
+            self.max_tool_speed,
+            ranges::TOOL_SPEED,
+        )?;
+        if self.ready.len() != self.joints.len()
+            || !self
+                .ready
+                .iter()
+                .zip(&self.joints)
+                .all(|(q, j)| j.within_limits(*q))
+        {
+            return Err("the READY pose is not within the joint limits".to_string());
+        }
+        Ok(())
+    }
 }

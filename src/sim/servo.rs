@@ -93,6 +93,20 @@ pub enum ServoError {
         dt: f64,
     },
 
+    /// A joint's state stopped being a number (a model or reference beyond any physical
+    /// range): the servo cannot go on.
+    #[error("the servo of joint {joint} diverged: its position is not a number")]
+    #[diagnostic(
+        code(rpl::sim::servo_diverged),
+        help(
+            "the joint's model, gains or reference are beyond any physical range: check its [joints.servo] and the robot's numbers"
+        )
+    )]
+    Diverged {
+        /// The joint, from 1.
+        joint: usize,
+    },
+
     /// A motion's tracking error did not settle within the tolerance in time.
     #[error(
         "joint {joint} did not settle within {tolerance} of its target in {timeout} s (error {error:.6})"

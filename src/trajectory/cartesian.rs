@@ -401,6 +401,12 @@ pub(crate) fn plan_path(
     // Limits on u̇ and ü from the tool's linear and rotational limits.
     let length = path.length();
     let rotation = path.orientation().angle_deg();
+    if let Some(value) = [length, rotation].into_iter().find(|v| !v.is_finite()) {
+        return Err(PlanError::NotFinite {
+            what: "the length of the path",
+            value,
+        });
+    }
     let mut nu = f64::INFINITY;
     let mut alpha_accel = f64::INFINITY;
     let mut alpha_decel = f64::INFINITY;
@@ -425,6 +431,9 @@ pub(crate) fn plan_path(
     } else {
         TimeLaw::fastest(request.profile, 0.0, 1.0, 1.0, 1.0)
     };
+    // Before any sample is solved: the check of every sample costs in proportion to the
+    // duration.
+    super::check_duration(law.duration())?;
     let mut motion = CartesianMotion {
         path,
         law: law.rounded_to_period(options.dt),
@@ -438,8 +447,10 @@ pub(crate) fn plan_path(
     // A little headroom so that the re-sampled grid after scaling stays inside the limits.
     const HEADROOM: f64 = 1.002;
     let slowed = |law: &TimeLaw, factor: f64| {
-        law.time_scaled(factor * HEADROOM)
-            .rounded_to_period(options.dt)
+        let law = law
+            .time_scaled(factor * HEADROOM)
+            .rounded_to_period(options.dt);
+        super::check_duration(law.duration()).map(|()| law)
     };
     let mut slowdown = 1.0;
     // The ends first: a line or arc from rest to rest starts and ends its ramps there, where
@@ -454,7 +465,7 @@ pub(crate) fn plan_path(
         && demand.factor <= options.max_slowdown
     {
         slowdown = demand.factor;
-        motion.law = slowed(&motion.law, demand.factor);
+        motion.law = slowed(&motion.law, demand.factor)?;
     }
     for _ in 0..6 {
         let demand = motion
@@ -468,7 +479,7 @@ pub(crate) fn plan_path(
         if slowdown > options.max_slowdown {
             return Err(too_slow(&demand, slowdown, options.max_slowdown));
         }
-        motion.law = slowed(&motion.law, factor);
+        motion.law = slowed(&motion.law, factor)?;
     }
     // Scaling converges in a round or two for a path the solver follows smoothly (joint speeds
     // scale with 1/k, accelerations with 1/k²); one that still needs more is turning a joint

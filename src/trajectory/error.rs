@@ -133,6 +133,33 @@ pub enum PlanError {
         value: f64,
     },
 
+    /// A motion that would last longer than a motion may ([`super::MAX_MOTION_DURATION`]).
+    #[error(
+        "the motion would take {} s, more than the {max} s a motion may last",
+        crate::bounds::readable(*duration)
+    )]
+    #[diagnostic(
+        code(rpl::motion::too_long),
+        help(
+            "raise SPEED (or SPEED ... MMPS, ACCEL), or split the motion: one motion lasts at most an hour"
+        )
+    )]
+    TooLong {
+        /// The planned duration, s (may be infinite for a speed that rounds to zero).
+        duration: f64,
+        /// The bound, s.
+        max: f64,
+    },
+
+    /// A robot model whose numbers are outside the robot-file ranges (built in code: a file
+    /// cannot give one), so that its kinematics could overflow.
+    #[error("the robot model cannot be planned for: {reason}")]
+    #[diagnostic(
+        code(rpl::motion::bad_robot),
+        help("every number of a robot lies within the documented robot-file ranges (README)")
+    )]
+    BadRobot { reason: String },
+
     /// A motion needing inverse kinematics was planned without a solver.
     #[error("a {kind} motion needs inverse kinematics, and none was given")]
     #[diagnostic(

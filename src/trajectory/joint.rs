@@ -237,7 +237,7 @@ impl JointBrake {
 
     /// Returns the fraction of the stop done.
     pub fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) -> f64 {
-        let t = t.clamp(0.0, self.duration);
+        let t = super::within(t, self.duration);
         if self.duration <= 0.0 {
             q.copy_from_slice(&self.start);
             qd.fill(0.0);

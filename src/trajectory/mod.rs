@@ -175,6 +175,49 @@ impl MotionRequest {
     }
 }
 
+/// The shortest control period, s (0.1 ms): below it a motion's samples (and their inverse
+/// kinematics) multiply past any use; a real controller's servo rate is 0.5–2 ms.
+pub const MIN_DT: f64 = 1e-4;
+/// The longest control period, s (100 ms): beyond it a trajectory sampled at the period no
+/// longer describes the motion, and the default servo gains become unstable well before.
+pub const MAX_DT: f64 = 0.1;
+
+/// The control period `dt` (s) checked against [`MIN_DT`]..=[`MAX_DT`]: the one rule for
+/// `--dt`, a golden test's `dt` and the planner.
+pub fn check_dt(dt: f64) -> Result<f64, String> {
+    if (MIN_DT..=MAX_DT).contains(&dt) {
+        Ok(dt)
+    } else {
+        Err(format!(
+            "the control period {} s is outside {MIN_DT} to {MAX_DT} s (0.1 to 100 ms)",
+            crate::bounds::readable(dt)
+        ))
+    }
+}
+
+/// The longest a single motion may last, s (an hour). A motion's plan checks every control
+/// sample (inverse kinematics per sample on a line or arc), so the bound keeps planning work in
+/// proportion to a run: an hour is 900,000 samples at the default 4 ms period.
+pub const MAX_MOTION_DURATION: f64 = 3600.0;
+
+/// Refuses a duration beyond [`MAX_MOTION_DURATION`] (or not a number).
+pub(crate) fn check_duration(duration: f64) -> Result<(), PlanError> {
+    if duration <= MAX_MOTION_DURATION {
+        Ok(())
+    } else {
+        Err(PlanError::TooLong {
+            duration,
+            max: MAX_MOTION_DURATION,
+        })
+    }
+}
+
+/// `t` within [0, `duration`], without `f64::clamp`'s panic on a NaN bound: a NaN duration
+/// leaves `t` at 0 or above.
+pub(crate) fn within(t: f64, duration: f64) -> f64 {
+    t.min(duration).max(0.0)
+}
+
 /// Planner settings that do not change from motion to motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanOptions {
@@ -287,6 +330,23 @@ fn percent_fraction(setting: &'static str, value: f64) -> Result<f64, PlanError>
     }
 }
 
+/// A line or arc too long to plan ([`PlanError::TooLong`], or a length that overflows) whose
+/// via or target is beyond the arm's reach for certain is reported as unreachable, the reason
+/// it is so long (a target at 1e200 mm was planned as a motion that moved nothing). Nearer targets out of reach are found
+/// by the check of every sample, with the fraction where the path leaves the workspace.
+fn out_of_reach_instead(robot: &Robot, poses: &[&Pose], err: PlanError) -> PlanError {
+    if !matches!(err, PlanError::TooLong { .. } | PlanError::NotFinite { .. }) {
+        return err;
+    }
+    poses
+        .iter()
+        .find_map(|pose| crate::kinematics::beyond_reach(robot, pose))
+        .map_or(err, |reason| PlanError::Unreachable {
+            fraction: 1.0,
+            reason,
+        })
+}
+
 fn plan_inner(
     robot: &Robot,
     solver: Option<Arc<dyn CartesianSolver>>,
@@ -307,12 +367,15 @@ fn plan_inner(
             value,
         });
     }
-    if !(options.dt.is_finite() && options.dt > 0.0) {
+    if check_dt(options.dt).is_err() {
         return Err(PlanError::BadSetting {
             setting: "the control period",
             value: options.dt,
         });
     }
+    robot
+        .check_numbers()
+        .map_err(|reason| PlanError::BadRobot { reason })?;
     let speed = percent_fraction("SPEED", request.speed.percent)?;
     let accel = percent_fraction("ACCEL", request.accel_percent)?;
     let decel = percent_fraction("ACCEL deceleration", request.decel_percent)?;
@@ -332,6 +395,7 @@ fn plan_inner(
         check_joints(robot, target, "the target")?;
         let limits = scaled_limits(robot, speed, accel, decel)?;
         let line = JointLine::fastest(start, target, &limits, request.profile);
+        check_duration(line.duration())?;
         Ok(Motion::Joint(line.rounded_to_period(options.dt)))
     };
     let motion = match &request.kind {
@@ -360,6 +424,7 @@ fn plan_inner(
             let limits = scaled_limits(robot, speed, accel, decel)?;
             let mut spline = ViaSpline::fastest(&points, &limits);
             let duration = spline.duration();
+            check_duration(duration)?;
             if duration > 0.0 {
                 let rounded = (duration / options.dt - 1e-9).ceil().max(1.0) * options.dt;
                 spline = spline.time_scaled(rounded / duration);
@@ -372,24 +437,44 @@ fn plan_inner(
             })?;
             let from = crate::kinematics::forward(robot, start);
             let path = CartesianPath::line(&from, target);
-            Motion::Cartesian(Arc::new(cartesian::plan_path(
-                robot, solver, start, path, request, speed, accel, decel, options,
-            )?))
+            Motion::Cartesian(Arc::new(
+                cartesian::plan_path(
+                    robot, solver, start, path, request, speed, accel, decel, options,
+                )
+                .map_err(|err| out_of_reach_instead(robot, &[target], err))?,
+            ))
         }
         MotionKind::Arc { via, target } => {
             let solver = solver.ok_or(PlanError::NoSolver { kind: "circular" })?;
             let from = crate::kinematics::forward(robot, start);
             let path = CartesianPath::arc(&from, via, target)?;
-            Motion::Cartesian(Arc::new(cartesian::plan_path(
-                robot, solver, start, path, request, speed, accel, decel, options,
-            )?))
+            Motion::Cartesian(Arc::new(
+                cartesian::plan_path(
+                    robot, solver, start, path, request, speed, accel, decel, options,
+                )
+                .map_err(|err| out_of_reach_instead(robot, &[via, target], err))?,
+            ))
         }
     };
-    Ok(Trajectory {
+    let trajectory = Trajectory {
         robot: robot_arc,
         dt: options.dt,
         motion,
-    })
+    };
+    // The last guard: whatever the request, a trajectory has a finite duration within the
+    // bound and ends on finite joints, so sampling it cannot meet a NaN. (A line's or arc's
+    // samples were all solved by its check pass already.)
+    check_duration(trajectory.duration())?;
+    if !matches!(trajectory.motion, Motion::Cartesian(_)) {
+        let end = trajectory.final_joints();
+        if let Some(&value) = end.iter().find(|v| !v.is_finite()) {
+            return Err(PlanError::NotFinite {
+                what: "a joint value of the motion's end",
+                value,
+            });
+        }
+    }
+    Ok(trajectory)
 }
 
 impl Trajectory {
@@ -458,7 +543,7 @@ impl Trajectory {
     /// velocity, `rate` times the planned one, and brakes within the limits; it runs at its
     /// own planned speed (rate 1).
     pub fn stop_from_scaled(&self, t: f64, rate: f64) -> Trajectory {
-        let t = t.clamp(0.0, self.duration());
+        let t = within(t, self.duration());
         let motion = match &self.motion {
             Motion::Joint(_) | Motion::Brake(_) | Motion::Via(_) => {
                 let mut state = self.sample_at(t);
@@ -481,7 +566,7 @@ impl Trajectory {
     /// For a straight line or arc, the planned speed of the tool point at `t`, mm/s.
     pub fn tool_speed_at(&self, t: f64) -> Option<f64> {
         match &self.motion {
-            Motion::Cartesian(c) => Some(c.tool_speed_at(t.clamp(0.0, self.duration()))),
+            Motion::Cartesian(c) => Some(c.tool_speed_at(within(t, self.duration()))),
             _ => None,
         }
     }

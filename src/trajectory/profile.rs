@@ -280,7 +280,7 @@ impl Brake {
 
     pub fn state(&self, t: f64) -> State1d {
         let duration = self.duration();
-        let t = t.clamp(0.0, duration);
+        let t = super::within(t, duration);
         if t >= duration {
             return State1d {
                 position: self.start + 0.5 * self.speed * duration,

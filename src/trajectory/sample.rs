@@ -156,7 +156,7 @@ impl Sample {
 /// access solves from a checkpoint).
 pub(crate) fn sample_into(trajectory: &Trajectory, t: f64, out: &mut Sample) {
     let robot = trajectory.robot();
-    let t = t.clamp(0.0, trajectory.duration());
+    let t = super::within(t, trajectory.duration());
     let dof = robot.dof();
     for v in [&mut out.q, &mut out.qd, &mut out.qdd] {
         v.resize(dof, 0.0);
@@ -194,7 +194,7 @@ pub(crate) fn sample_at_cartesian(
     dt: f64,
 ) -> Sample {
     let duration = motion.law.duration();
-    let t = t.clamp(0.0, duration);
+    let t = super::within(t, duration);
     let last_index = (duration / dt).round() as usize;
     let on_grid = (t / dt).round();
     let index = if (t - on_grid * dt).abs() < 1e-9 {

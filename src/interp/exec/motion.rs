@@ -211,16 +211,32 @@ impl Engine {
                 }
             }
             StmtKind::Accel { accel, decel } => {
-                let a = match accel {
-                    Some(e) => Some(self.eval_real(e, "ACCEL")?),
-                    None => None,
+                // Zero or less would never move: refused, as SPEED refuses it (V+ takes the
+                // nearest extreme of 1..100 %, which turns a mistaken 0 or -5 into 1 %).
+                let mut percent = |operand: &Option<Expr>| -> Result<Option<f64>, RuntimeError> {
+                    let Some(e) = operand else {
+                        return Ok(None);
+                    };
+                    let value = self.eval_real(e, "ACCEL")?;
+                    if value > 0.0 && value.is_finite() {
+                        Ok(Some(value))
+                    } else {
+                        Err(RuntimeError::new(
+                            RuntimeErrorKind::BadOperand {
+                                what: format!(
+                                    "ACCEL {} is not a positive percentage",
+                                    crate::bounds::readable(value)
+                                ),
+                                help: "ACCEL takes positive percentages of the maximum acceleration and deceleration (values below 1 count as 1, above 100 as 100)".into(),
+                            },
+                            e.span,
+                        ))
+                    }
                 };
-                let d = match decel {
-                    Some(e) => Some(self.eval_real(e, "ACCEL")?),
-                    None => None,
-                };
+                let a = percent(accel)?;
+                let d = percent(decel)?;
                 let settings = self.controller.settings_mut();
-                // V+ clamps out-of-range percentages; zero or less would never move.
+                // V+ takes the nearest extreme of an out-of-range percentage.
                 if let Some(a) = a {
                     settings.accel = a.clamp(1.0, 100.0);
                 }

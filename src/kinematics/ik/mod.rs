@@ -31,6 +31,7 @@
 mod anthro5;
 mod chain;
 mod numeric;
+pub(crate) use numeric::reach_bound;
 mod parallel;
 mod puma;
 mod puma_branch;

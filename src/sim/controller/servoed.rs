@@ -71,6 +71,15 @@ impl Controller {
             return ended;
         };
         servo.step();
+        if let Some(joint) = servo.measured().iter().position(|q| !q.is_finite()) {
+            // Nothing sensible follows from a non-number: fail the motion now, and hold the
+            // arm at the plan so that the state stays finite.
+            self.servo_fault
+                .get_or_insert(ServoError::Diverged { joint: joint + 1 });
+            servo.reset(&self.joints);
+            self.settling = None;
+            return true;
+        }
         let tolerance = if self.settings.fine {
             FINE_TOLERANCE
         } else {
