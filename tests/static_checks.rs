@@ -136,16 +136,21 @@ fn a_label_used_twice_in_one_program_is_reported_not_across_programs() {
 // ---- duplicate_program ----
 
 #[test]
-fn a_program_defined_twice_is_reported_at_the_second_definition() {
+fn a_program_defined_twice_is_a_syntax_error_at_the_second_definition() {
+    // One rule for every command: the module does not load (V+'s LOAD: *Program already
+    // exists*), so the static checks never see it.
     let source = ".PROGRAM pick()\n.END\n.PROGRAM place()\n.END\n.PROGRAM PICK()\n.END\n";
-    let diagnostics = checked(source, &External::default());
-    assert_eq!(diagnostics.len(), 1);
-    let CheckDiagnostic::DuplicateProgram { span, first, .. } = &diagnostics[0] else {
-        panic!("{diagnostics:?}");
-    };
-    assert_eq!(span.text(source), "PICK");
-    assert_eq!(first.text(source), "pick");
-    insta::assert_snapshot!("duplicate_program", rendered(source));
+    let parse = parse(source);
+    assert_eq!(parse.diagnostics.len(), 1);
+    let error = &parse.diagnostics[0];
+    assert_eq!(error.code.as_str(), "rpl::syntax::duplicate_program");
+    assert_eq!(error.span.text(source), "PICK");
+    assert_eq!(error.secondary[0].0.text(source), "pick");
+    assert!(check_module_with(&parse.module, &External::default()).is_empty());
+    insta::assert_snapshot!(
+        "duplicate_program",
+        render_plain(&error.with_source("cell.rpl", source))
+    );
 }
 
 // ---- type_mismatch ----

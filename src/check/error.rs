@@ -62,23 +62,6 @@ pub enum CheckDiagnostic {
         help: String,
     },
 
-    /// Two programs of the same name (names are case-insensitive).
-    #[error("program `{name}` is defined twice")]
-    #[diagnostic(
-        code(rpl::check::duplicate_program),
-        help("rename one of them; the second definition would replace the first")
-    )]
-    DuplicateProgram {
-        /// The name.
-        name: String,
-        /// The second definition.
-        #[label("defined again here")]
-        span: Span,
-        /// The first definition.
-        #[label("first defined here")]
-        first: Span,
-    },
-
     /// Two steps of one program with the same label.
     #[error("label {label} is used twice in program `{program}`")]
     #[diagnostic(
@@ -153,7 +136,6 @@ impl CheckDiagnostic {
             CheckDiagnostic::UndefinedProgram { .. } => "rpl::check::undefined_program",
             CheckDiagnostic::ArgumentCount { .. } => "rpl::check::argument_count",
             CheckDiagnostic::MissingLabel { .. } => "rpl::check::missing_label",
-            CheckDiagnostic::DuplicateProgram { .. } => "rpl::check::duplicate_program",
             CheckDiagnostic::DuplicateLabel { .. } => "rpl::check::duplicate_label",
             CheckDiagnostic::TypeMismatch { .. } => "rpl::check::type_mismatch",
             CheckDiagnostic::PrecisionPointAsTransformation { .. } => {
@@ -169,7 +151,6 @@ impl CheckDiagnostic {
             CheckDiagnostic::UndefinedProgram { span, .. }
             | CheckDiagnostic::ArgumentCount { span, .. }
             | CheckDiagnostic::MissingLabel { span, .. }
-            | CheckDiagnostic::DuplicateProgram { span, .. }
             | CheckDiagnostic::DuplicateLabel { span, .. }
             | CheckDiagnostic::TypeMismatch { span, .. }
             | CheckDiagnostic::PrecisionPointAsTransformation { span, .. }

@@ -1,7 +1,7 @@
 //! Static checks: problems found without executing anything (issue 3), reported as
 //! [`CheckDiagnostic`]s with stable codes `rpl::check::<what>`.
 //!
-//! - [`names`]: programs, calls and their argument counts, step labels, duplicates;
+//! - [`names`]: programs, calls and their argument counts, step labels, duplicate labels;
 //! - [`types`]: static types from prefixes, declarations and use (a string where a real is
 //!   required, a precision point where a transformation is required, ...);
 //! - [`flow`]: variables read before any assignment on every path.

@@ -1,4 +1,5 @@
-//! Names: duplicate programs, calls of undefined programs, argument counts, step labels.
+//! Names: calls of undefined programs, argument counts, step labels. (A program defined twice
+//! is a syntax error, `rpl::syntax::duplicate_program`: such a module does not load.)
 
 use std::collections::HashMap;
 
@@ -6,26 +7,9 @@ use super::{CheckDiagnostic, Context, walk_stmts};
 use crate::ast::{ClauseLine, LabelRef, Name, Program, Span, StepLabel, Stmt, StmtKind};
 
 pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
-    duplicate_programs(context, out);
     for program in &context.programs {
         labels(program, out);
         calls(context, program, out);
-    }
-}
-
-fn duplicate_programs(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
-    let mut first: HashMap<&str, Span> = HashMap::new();
-    for program in &context.programs {
-        match first.get(program.name.key.as_str()) {
-            Some(first) => out.push(CheckDiagnostic::DuplicateProgram {
-                name: program.name.text.clone(),
-                span: program.name.span,
-                first: *first,
-            }),
-            None => {
-                first.insert(&program.name.key, program.name.span);
-            }
-        }
     }
 }
 

@@ -67,6 +67,37 @@ pub enum ValueError {
         help: String,
     },
 
+    /// A result too large for a real: an infinity or NaN would follow, and none is ever a
+    /// value (a transformation composed of two at 1e308 mm, a distance beyond 1.8e308 mm).
+    #[error("{operation}: the result is too large for a number (beyond about 1.8e308)")]
+    #[diagnostic(
+        code(rpl::runtime::overflow),
+        help("keep coordinates and results far below 1.8e308 (any real cell is within 1e5 mm)")
+    )]
+    Overflow {
+        /// The operator symbol or function name.
+        operation: String,
+    },
+
+    /// A string longer than a string may be (V+: *String variable overflow*).
+    #[error(
+        "{operation}: the string would be {length} characters long, more than the {max} a string holds"
+    )]
+    #[diagnostic(
+        code(rpl::runtime::string_overflow),
+        help(
+            "V+ strings hold at most 128 characters (*String variable overflow*): keep the text in several strings"
+        )
+    )]
+    StringOverflow {
+        /// The operator symbol, function or statement that made it.
+        operation: String,
+        /// The length it would have had, characters.
+        length: usize,
+        /// The limit, [`crate::parser::MAX_STRING_LENGTH`].
+        max: usize,
+    },
+
     /// A function was called with the wrong number of arguments.
     #[error("{function} takes {expected}, got {found}")]
     #[diagnostic(

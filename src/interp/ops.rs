@@ -107,7 +107,12 @@ pub fn binary(op: BinaryOp, left: &Value, right: &Value) -> Result<Value, ValueE
     let sym = op.symbol();
     match op {
         BinaryOp::Add => match (left, right) {
-            (Value::Str(a), Value::Str(b)) => Ok(Value::Str(format!("{a}{b}"))),
+            (Value::Str(a), Value::Str(b)) => {
+                // Counted before the text is made: doubling a string in a loop stops at 128.
+                let length = a.chars().count() + b.chars().count();
+                crate::interp::value::check_string_length(sym, length)?;
+                Ok(Value::Str(format!("{a}{b}")))
+            }
             (Value::Str(_), other) => Err(ValueError::type_mismatch(
                 sym,
                 1,
@@ -173,7 +178,7 @@ pub fn binary(op: BinaryOp, left: &Value, right: &Value) -> Result<Value, ValueE
         BinaryOp::Compose => {
             let a = left.as_trans(sym, 0)?;
             let b = right.as_trans(sym, 1)?;
-            Ok(Value::Trans(a * b))
+            Value::Trans(a * b).checked(sym)
         }
     }
 }
@@ -212,7 +217,9 @@ fn arithmetic(
     finite(sym, f(a, b))
 }
 
-/// Overflow to infinity is reported, so no infinity or NaN ever becomes a value.
+/// Overflow to infinity is reported, so no infinity or NaN ever becomes a value. (Operands are
+/// finite, as every value is, so a non-finite result of `+ - * / ^` is an overflow: the
+/// infinity minus infinity that gives NaN cannot be written.)
 fn finite(sym: &str, x: f64) -> Result<Value, ValueError> {
     if x.is_finite() {
         Ok(Value::Real(x))
@@ -220,7 +227,11 @@ fn finite(sym: &str, x: f64) -> Result<Value, ValueError> {
         Err(ValueError::bad_argument(
             sym,
             1,
-            "the result overflows",
+            if x.is_nan() {
+                "the result is not a number"
+            } else {
+                "the result overflows"
+            },
             "keep results below about 1.8e308",
         ))
     }

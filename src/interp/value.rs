@@ -56,7 +56,49 @@ impl fmt::Display for ValueType {
     }
 }
 
+/// The most characters a string value holds (V+'s 128; [`crate::parser::MAX_STRING_LENGTH`]).
+pub const MAX_STRING_LENGTH: usize = crate::parser::MAX_STRING_LENGTH;
+
+/// Refuses a string of `length` characters made by `operation` when it is too long.
+pub fn check_string_length(operation: &str, length: usize) -> Result<(), ValueError> {
+    if length <= MAX_STRING_LENGTH {
+        Ok(())
+    } else {
+        Err(ValueError::StringOverflow {
+            operation: operation.to_string(),
+            length,
+            max: MAX_STRING_LENGTH,
+        })
+    }
+}
+
 impl Value {
+    /// The value itself when it is one: every number finite (a real, a transformation's
+    /// entries, a precision point's joints) and a string at most [`MAX_STRING_LENGTH`]
+    /// characters; otherwise the error of `operation`, which made it. Every function result
+    /// goes through here, so that no NaN, infinity or overlong string becomes a value.
+    pub fn checked(self, operation: &str) -> Result<Value, ValueError> {
+        let finite = match &self {
+            Value::Real(x) => x.is_finite(),
+            Value::Trans(pose) => {
+                pose.translation.vector.iter().all(|v| v.is_finite())
+                    && pose.rotation.coords.iter().all(|v| v.is_finite())
+            }
+            Value::PPoint(q) => q.iter().all(|v| v.is_finite()),
+            Value::Str(text) => {
+                check_string_length(operation, text.chars().count())?;
+                true
+            }
+        };
+        if finite {
+            Ok(self)
+        } else {
+            Err(ValueError::Overflow {
+                operation: operation.to_string(),
+            })
+        }
+    }
+
     /// The boolean as an RPL real: true is -1, false is 0.
     pub fn from_bool(b: bool) -> Value {
         Value::Real(if b { TRUE } else { FALSE })

@@ -37,6 +37,11 @@ codes! {
         "A character that starts no token, such as `@` or `?` outside a string.";
     UnterminatedString => "unterminated_string",
         "A string literal without its closing `\"` before the end of the line.";
+    NumberOutOfRange => "number_out_of_range",
+        "A number literal too large for a real (beyond about 1.8e308, such as `1e309`): it would \
+         read as infinity, which is never a value.";
+    StringTooLong => "string_too_long",
+        "A string literal longer than 128 characters, the most a V+ string holds.";
     ExpectedExpression => "expected_expression",
         "An operand is missing: `x = `, `MOVE`, `a + `.";
     ExpectedToken => "expected_token",
@@ -101,6 +106,9 @@ codes! {
         "A line starting with `.` that is not `.PROGRAM`, `.END` or a data section header.";
     InvalidProgramHeader => "invalid_program_header",
         "A `.PROGRAM` line without a valid name and parameter list.";
+    DuplicateProgram => "duplicate_program",
+        "A second `.PROGRAM` of a name the module already defines (names ignore case): V+'s LOAD \
+         refuses it (*Program already exists*).";
     StatementOutsideProgram => "statement_outside_program",
         "Program text outside `.PROGRAM ... .END`.";
     InvalidDataEntry => "invalid_data_entry",

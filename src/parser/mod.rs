@@ -37,7 +37,9 @@ mod stmt;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
-pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
+pub use module::{
+    MAX_STRING_LENGTH, Parse, parse, parse_expression, parse_module, parse_statement_line,
+};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
 pub use stmt::UNSUPPORTED_STATEMENTS;
 

@@ -46,6 +46,7 @@ pub fn parse(source: &str) -> Parse {
     };
     assembler.module(&lines);
     let items = std::mem::take(&mut assembler.items);
+    duplicate_programs(&items, &mut errors);
     errors.sort_by_key(|error| (error.span.start, error.span.end));
     Parse {
         module: Module {
@@ -53,6 +54,35 @@ pub fn parse(source: &str) -> Parse {
             span: Span::new(0, source.len()),
         },
         diagnostics: errors,
+    }
+}
+
+/// A module defines each program once: V+'s LOAD refuses a program whose name is already in
+/// memory (*Program already exists*, the one in memory stays), so a module that defines one
+/// twice does not load anywhere (`rpl run`, `rpl check`, `rpl test`, the monitor's LOAD).
+fn duplicate_programs(items: &[Item], errors: &mut Vec<SyntaxError>) {
+    let mut first: std::collections::HashMap<&str, Span> = std::collections::HashMap::new();
+    for item in items {
+        let Item::Program(program) = item else {
+            continue;
+        };
+        match first.get(program.name.key.as_str()) {
+            Some(&earlier) => errors.push(
+                SyntaxError::new(
+                    Code::DuplicateProgram,
+                    format!("program `{}` is defined twice", program.name.text),
+                    program.name.span,
+                    "defined again here",
+                )
+                .with_secondary(earlier, "first defined here")
+                .with_help(
+                    "rename or delete one of them: V+'s LOAD refuses a program that already exists (*Program already exists*)",
+                ),
+            ),
+            None => {
+                first.insert(&program.name.key, program.name.span);
+            }
+        }
     }
 }
 
@@ -145,6 +175,11 @@ pub fn parse_statement_line(source: &str) -> (Option<Stmt>, Vec<SyntaxError>) {
     (Some(stmt), errors)
 }
 
+/// The most characters a string holds (V+: "Strings can contain from 0 to 128 characters"; a
+/// longer one is *String variable overflow*). The interpreter enforces it on every string it
+/// makes; the parser on literals.
+pub const MAX_STRING_LENGTH: usize = 128;
+
 /// Lexes, reports and drops invalid characters, splits into lines and rewrites `=` to `==`
 /// in conditions (after reporting it), so the parsers see a clean token stream.
 fn prepare<'src>(
@@ -185,6 +220,35 @@ fn prepare<'src>(
                 None => span,
             });
             false
+        }
+        Token::Number(text) if !super::expr::number_value(text).is_finite() => {
+            flush(&mut bad_run, errors);
+            errors.push(
+                SyntaxError::new(
+                    Code::NumberOutOfRange,
+                    format!("the number `{text}` is too large for a real"),
+                    *span,
+                    "beyond about 1.8e308",
+                )
+                .with_help("a real is a double: its magnitude is at most 1.7976931348623157e308"),
+            );
+            true
+        }
+        Token::Str(raw) if super::expr::string_value(raw).chars().count() > MAX_STRING_LENGTH => {
+            flush(&mut bad_run, errors);
+            errors.push(
+                SyntaxError::new(
+                    Code::StringTooLong,
+                    format!(
+                        "a string of {} characters, more than the {MAX_STRING_LENGTH} a string holds",
+                        super::expr::string_value(raw).chars().count()
+                    ),
+                    *span,
+                    "too long",
+                )
+                .with_help("V+ strings hold at most 128 characters: split the text over several strings (TYPE takes several items)"),
+            );
+            true
         }
         Token::UnterminatedStr(text) => {
             flush(&mut bad_run, errors);

@@ -224,7 +224,7 @@ impl Engine {
                 if info.name == "$ENCODE" {
                     let items = self.encode_items(args)?;
                     return crate::interp::functions::encode(&items)
-                        .map(Value::Str)
+                        .and_then(|text| Value::Str(text).checked("$ENCODE"))
                         .map_err(|e| place(e, expr));
                 }
                 let mut values = Vec::with_capacity(args.len());

@@ -128,7 +128,13 @@ impl Engine {
             } => {
                 let (_, step) = self.frames.last().expect("frame").for_state[*slot];
                 let value = self.read_target(variable)?;
-                self.assign(variable, Value::Real(value + step))?;
+                let next = crate::interp::ops::binary(
+                    crate::interp::ops::BinaryOp::Add,
+                    &Value::Real(value),
+                    &Value::Real(step),
+                )
+                .map_err(|e| RuntimeError::new(e, instr.span))?;
+                self.assign(variable, next)?;
                 Ok(Flow::Jump(*test))
             }
             Op::Case {
@@ -460,8 +466,26 @@ impl Engine {
                     .ok_or_else(|| RuntimeError::new(RuntimeErrorKind::NoInput, stmt.span))?;
                 let answer = answer.trim_end_matches(['\r', '\n']).to_string();
                 let value = match target.name().map(|n| n.sigil) {
-                    Some(crate::ast::Sigil::String) => Value::Str(answer),
-                    _ => Value::Real(crate::interp::functions::string::val(&answer)),
+                    Some(crate::ast::Sigil::String) => Value::Str(answer)
+                        .checked("PROMPT")
+                        .map_err(|e| RuntimeError::new(e, stmt.span))?,
+                    _ => match crate::interp::functions::string::val(&answer) {
+                        Some(x) => Value::Real(x),
+                        None => {
+                            return Err(RuntimeError::new(
+                                ValueError::bad_argument(
+                                    "PROMPT",
+                                    0,
+                                    format!(
+                                        "the answer `{}` is too large for a real",
+                                        answer.chars().take(40).collect::<String>()
+                                    ),
+                                    "answer with a number below about 1.8e308",
+                                ),
+                                stmt.span,
+                            ));
+                        }
+                    },
                 };
                 self.assign(target, value)?;
                 Ok(Flow::Next)

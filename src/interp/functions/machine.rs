@@ -141,7 +141,8 @@ pub fn call_machine_of(
             });
         }
     };
-    Ok(value)
+    // The machine's answers are finite (a bounded robot and cell); refused if not.
+    value.checked(n)
 }
 
 /// `DEFINED(x)`: TRUE when the variable (or array element) has a value. The interpreter

@@ -157,10 +157,12 @@ pub fn call_pure(
         })?;
     check_arity(function, args.len())?;
     let n = function.name;
-    match n {
+    let value = match n {
         "SIN" | "COS" | "TAN" | "ASIN" | "ACOS" | "ATAN2" | "SQRT" | "ABS" | "INT" | "MIN"
         | "MAX" | "MOD" | "PI" | "RANDOM" => math::call(n, args, rng),
         "$ENCODE" | "$CHR" | "LEN" | "$MID" | "VAL" | "ASC" => string::call(n, args),
         _ => location::call(n, args),
-    }
+    }?;
+    // No function result is a NaN, an infinity or an overlong string.
+    value.checked(n)
 }

@@ -254,8 +254,15 @@ fn pad(text: String, width: usize) -> String {
 
 /// `VAL($s)`: the number at the start of `$s` after blanks: an optional sign, digits with an
 /// optional decimal point, and an optional exponent (`e`/`E`, sign, digits). Text after the
-/// number is ignored; a string without a number gives 0.
-pub fn val(s: &str) -> f64 {
+/// number is ignored; a string without a number gives 0. `None`: the number is too large for a
+/// real (`"1e309"`), which is an error, not a value.
+pub fn val(s: &str) -> Option<f64> {
+    let x = leading_number(s);
+    x.is_finite().then_some(x)
+}
+
+/// The leading number of `s` as `val` reads it (infinite when it overflows).
+fn leading_number(s: &str) -> f64 {
     let s = s.trim_start_matches([' ', '\t']);
     let b = s.as_bytes();
     let mut i = 0;
@@ -298,8 +305,6 @@ pub fn val(s: &str) -> f64 {
     let text = &s[..i];
     text.parse::<f64>()
         .or_else(|_| s[..mantissa_end].parse::<f64>())
-        .ok()
-        .filter(|x| x.is_finite())
         .unwrap_or(0.0)
 }
 
@@ -363,7 +368,17 @@ pub(crate) fn call(name: &str, args: &[Value]) -> Result<Value, ValueError> {
             };
             Value::Str(s.chars().skip(first as usize - 1).take(count).collect())
         }
-        "VAL" => Value::Real(val(string(0)?)),
+        "VAL" => {
+            let text = string(0)?;
+            Value::Real(val(text).ok_or_else(|| {
+                ValueError::bad_argument(
+                    name,
+                    0,
+                    "its number is too large for a real (beyond about 1.8e308)",
+                    "VAL reads the number a string starts with; a real is at most about 1.8e308",
+                )
+            })?)
+        }
         "ASC" => {
             // ASC($s [, i]): the code of character i (from 1, default 1), or -1 when there is
             // no such character.
