@@ -56,6 +56,16 @@ pub fn run(args: Args) -> Status {
         }
     }
     let pose = forward(&robot, &q);
+    let finite = pose.translation.vector.iter().all(|v| v.is_finite())
+        && pose.rotation.coords.iter().all(|v| v.is_finite());
+    if !finite {
+        // Joint values far outside the limits can add up past 1.8e308 (two prismatic joints
+        // along one axis); no infinity is printed as an answer.
+        eprintln!(
+            "rpl fk: the tool pose is not a finite number: the joint values are too large (keep them near the joint limits)"
+        );
+        return Status::BadInput;
+    }
     if args.json {
         println!("{}", pose_json(&pose));
     } else {

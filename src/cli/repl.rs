@@ -29,8 +29,8 @@ pub struct Args {
     /// or a cell file (TOML, see the README)
     #[arg(long, default_value = DEFAULT_CELL)]
     pub cell: String,
-    /// Control period, seconds
-    #[arg(long, default_value_t = 0.004)]
+    /// Control period, seconds: 0.0001 to 0.1 (0.1 to 100 ms)
+    #[arg(long, default_value_t = 0.004, allow_negative_numbers = true)]
     pub dt: f64,
     /// On a terminal, run programs as fast as possible instead of following the wall clock
     #[arg(long)]
@@ -38,11 +38,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Status {
-    if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 1.0) {
-        eprintln!(
-            "rpl repl: --dt {} must be a period in seconds, above 0 and at most 1",
-            args.dt
-        );
+    if let Err(reason) = crate::trajectory::check_dt(args.dt) {
+        eprintln!("rpl repl: --dt: {reason}");
         return Status::BadInput;
     }
     let robot = match load_robot(&args.robot) {

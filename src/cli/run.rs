@@ -48,8 +48,8 @@ pub struct Args {
     /// Write the events (JSON Lines)
     #[arg(long)]
     pub events: Option<PathBuf>,
-    /// Control period, seconds
-    #[arg(long, default_value_t = 0.004)]
+    /// Control period, seconds: 0.0001 to 0.1 (0.1 to 100 ms)
+    #[arg(long, default_value_t = 0.004, allow_negative_numbers = true)]
     pub dt: f64,
     /// How the joints follow the plan: `ideal` (exactly) or `pid` (the joint servos of the
     /// robot file; the trace gains the measured joints m1..mn and the errors e1..en)
@@ -91,11 +91,8 @@ impl Host for Terminal {
 }
 
 pub fn run(args: Args) -> Status {
-    if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 1.0) {
-        eprintln!(
-            "rpl run: --dt {} must be a period in seconds, above 0 and at most 1",
-            args.dt
-        );
+    if let Err(reason) = crate::trajectory::check_dt(args.dt) {
+        eprintln!("rpl run: --dt: {reason}");
         return Status::BadInput;
     }
     let name = args.file.display().to_string();

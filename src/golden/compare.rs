@@ -55,6 +55,17 @@ impl Trace {
                     });
                 }
             };
+            // RPL never writes one; a NaN would compare equal to anything within a tolerance.
+            if let Some(column) = row.iter().position(|v| !v.is_finite()) {
+                return Err(GoldenError::Trace {
+                    path: name.to_string(),
+                    reason: format!(
+                        "row {} has a value in column `{}` that is not a finite number",
+                        index + 2,
+                        columns[column]
+                    ),
+                });
+            }
             rows.push(row);
         }
         Ok(Trace { columns, rows })

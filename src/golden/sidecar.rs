@@ -66,11 +66,9 @@ impl TestConfig {
             }
         }
         if let Some(dt) = self.dt
-            && !(dt.is_finite() && dt > 0.0 && dt <= 1.0)
+            && let Err(reason) = crate::trajectory::check_dt(dt)
         {
-            return Err(bad(format!(
-                "dt = {dt} must be a period in seconds, above 0 and at most 1"
-            )));
+            return Err(bad(format!("dt: {reason}")));
         }
         Ok(())
     }

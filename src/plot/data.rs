@@ -35,6 +35,26 @@ pub struct Marker {
     pub label: String,
 }
 
+/// The largest magnitude a plot shows (deg, mm, s and their rates), far beyond any real trace.
+/// Every number of [`PlotData`] is clamped to it (a NaN of a difference of overflowing rates
+/// becomes 0), so that plotters' axes and pixel mapping never meet a width or a coordinate
+/// that overflows: a trace with one value of 1e303 used to make `rpl plot` loop without end.
+/// Values beyond it are drawn at the frame's edge.
+pub const AXIS_LIMIT: f64 = 1e12;
+
+/// `x` within ±[`AXIS_LIMIT`], NaN as 0.
+fn shown(x: f64) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x.clamp(-AXIS_LIMIT, AXIS_LIMIT)
+    }
+}
+
+fn shown_all(values: Vec<f64>) -> Vec<f64> {
+    values.into_iter().map(shown).collect()
+}
+
 /// Event kinds marked on the plots.
 const MARKED_KINDS: [&str; 4] = ["grip", "signal", "contact", "error"];
 
@@ -63,22 +83,26 @@ impl PlotData {
             .collect();
         let velocity = position
             .iter()
-            .map(|q| first_derivative(&time, q))
+            .map(|q| shown_all(first_derivative(&time, q)))
             .collect();
         let acceleration = position
             .iter()
-            .map(|q| second_derivative(&time, q))
+            .map(|q| shown_all(second_derivative(&time, q)))
             .collect();
+        let mut events = events.map(parse_events).unwrap_or_default();
+        for event in &mut events {
+            event.time = shown(event.time);
+        }
         Ok(PlotData {
             joint_names: joints.iter().map(|&c| trace.columns[c].clone()).collect(),
             tool: trace
                 .rows
                 .iter()
-                .map(|r| [r[tool[0]], r[tool[1]], r[tool[2]]])
+                .map(|r| [shown(r[tool[0]]), shown(r[tool[1]]), shown(r[tool[2]])])
                 .collect(),
-            events: events.map(parse_events).unwrap_or_default(),
-            time,
-            position,
+            events,
+            time: shown_all(time),
+            position: position.into_iter().map(shown_all).collect(),
             velocity,
             acceleration,
         })

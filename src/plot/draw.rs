@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::cell::{Outline, OutlineKind, cell_outlines};
+use super::data::AXIS_LIMIT;
 use super::data::{Marker, PlotData};
 use super::{JointLimits, Plot};
 
@@ -114,10 +115,13 @@ impl Quantity {
     }
 }
 
-/// A range around `values` with 5% padding, never empty.
+/// A range around `values` with 5% padding, never empty, within ±[`AXIS_LIMIT`] (the data's
+/// own bound, so that plotters' tick computation, which loops without end on a range whose
+/// width overflows, always ends).
 fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite()) {
+        let v = v.clamp(-AXIS_LIMIT, AXIS_LIMIT);
         lo = lo.min(v);
         hi = hi.max(v);
     }
@@ -155,7 +159,13 @@ fn time_panel<DB: DrawingBackend>(
         .chain(limit_values.iter().copied());
     let y_range = padded_range(values);
     let end = compare.map_or(0.0, |c| *c.time.last().unwrap_or(&0.0));
-    let t_end = data.time.last().copied().unwrap_or(0.0).max(end).max(1e-3);
+    let t_end = data
+        .time
+        .last()
+        .copied()
+        .unwrap_or(0.0)
+        .max(end)
+        .clamp(1e-3, AXIS_LIMIT);
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (FONT, 16))
         .margin(6)

@@ -240,6 +240,7 @@ pub fn configuration(robot: &Robot, q: &[f64]) -> Option<ArmConfig> {
 /// Errors: out of reach / too close / orientation the arm cannot take; or, when solutions exist
 /// but none within the limits, [`IkError::JointLimit`] for the candidate closest to feasible.
 pub fn solve_all(robot: &Robot, target: &Pose) -> Result<Vec<IkSolution>, IkError> {
+    far_beyond_reach(robot, target)?;
     let chain = StdChain::from_robot(robot);
     let zeros = vec![0.0; robot.dof()];
     let candidates = match closed_form(&chain, target, None)? {
@@ -273,6 +274,7 @@ pub fn solve_near(
             got: seed.len(),
         });
     }
+    far_beyond_reach(robot, target)?;
     let chain = StdChain::from_robot(robot);
     let candidates = match closed_form(&chain, target, Some(seed))? {
         Some(c) => c,
@@ -479,7 +481,31 @@ pub fn solve_numeric(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<IkSol
             got: seed.len(),
         });
     }
+    far_beyond_reach(robot, target)?;
     numeric_near(robot, target, seed)
+}
+
+/// Above this coordinate (mm) a target is out of reach of any robot a file can describe
+/// (`robot::ranges`: 32 links of at most 100 m), and squaring it could overflow.
+const FAR_COORDINATE: f64 = 1e12;
+
+/// A target so far away (or not a number) that the solvers' distances would overflow: out of
+/// reach, by its distance (scaled, so that it is finite) beyond the reach bound.
+fn far_beyond_reach(robot: &Robot, target: &Pose) -> Result<(), IkError> {
+    let position = target.translation.vector;
+    let rotation_ok = target.rotation.coords.iter().all(|c| c.is_finite());
+    let largest = position.amax();
+    if largest <= FAR_COORDINATE && rotation_ok {
+        return Ok(());
+    }
+    let distance = if largest.is_finite() {
+        largest * (position / largest).norm()
+    } else {
+        f64::MAX
+    };
+    Err(IkError::OutOfReach {
+        excess_mm: (distance - reach_bound(robot)).max(0.0),
+    })
 }
 
 fn joint_distance(a: &[f64], b: &[f64]) -> f64 {

@@ -1,0 +1,258 @@
+//! Hostile input through the `rpl` binary (issue 22): `--dt` outside its range (negative values
+//! reach RPL's own check, not clap's), a golden test's `dt`, `rpl plot` on a trace with huge
+//! values, `rpl eval` and `rpl fmt` on literals that overflow, `rpl fk` on joint values whose
+//! pose overflows, `rpl ik` far out of reach, and a module that defines a program twice. Each
+//! command runs with a wall-clock cap, so a hang fails the test.
+
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// Runs `rpl args` for at most `seconds`.
+fn rpl_within(seconds: u64, args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the rpl binary runs");
+    let started = Instant::now();
+    loop {
+        if child.try_wait().expect("wait").is_some() {
+            return child.wait_with_output().expect("output");
+        }
+        if started.elapsed() > Duration::from_secs(seconds) {
+            let _ = child.kill();
+            panic!("`rpl {}` did not end within {seconds} s", args.join(" "));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn rpl(args: &[&str]) -> Output {
+    rpl_within(60, args)
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rpl-bounds-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn write(name: &str, text: &str) -> String {
+    let path = scratch(name);
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+const SHORT: &str = ".PROGRAM main()\n    DRIVE 1, 10, 100\n.END\n";
+
+#[test]
+fn dt_outside_its_range_is_refused_by_rpl_itself() {
+    let program = write("short.rpl", SHORT);
+    for dt in ["-1", "-0.004", "0", "1e-9", "0.2", "NaN", "inf"] {
+        for command in ["run", "repl"] {
+            let mut args = vec![command];
+            if command == "run" {
+                args.push(&program);
+            }
+            args.extend(["--dt", dt]);
+            let out = rpl(&args);
+            assert_eq!(
+                out.status.code(),
+                Some(2),
+                "{command} --dt {dt}: {}",
+                stderr(&out)
+            );
+            let text = stderr(&out);
+            assert!(
+                text.contains("--dt") && text.contains("0.0001 to 0.1 s"),
+                "{command} --dt {dt}: RPL's own message, not clap's:\n{text}"
+            );
+            assert!(!text.contains("unexpected argument"), "{text}");
+        }
+    }
+    // The bounds themselves run.
+    for dt in ["0.0001", "0.1", "0.004"] {
+        let out = rpl(&["run", &program, "--dt", dt]);
+        assert_eq!(out.status.code(), Some(0), "--dt {dt}: {}", stderr(&out));
+    }
+}
+
+#[test]
+fn a_golden_tests_dt_is_checked_the_same_way() {
+    let dir = scratch("golden-dt");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("t.rpl"), SHORT).unwrap();
+    std::fs::write(dir.join("t.test.toml"), "dt = 1e-9\n").unwrap();
+    // Before: a plan of 10^8 samples per degree, minutes of work.
+    let out = rpl_within(60, &["test", &dir.display().to_string(), "--bless"]);
+    assert_ne!(out.status.code(), Some(0), "{}", stdout(&out));
+    let text = format!("{}{}", stdout(&out), stderr(&out));
+    assert!(text.contains("0.0001 to 0.1 s"), "{text}");
+}
+
+#[test]
+fn plot_of_a_trace_with_huge_values_finishes() {
+    let program = write("plotted.rpl", SHORT);
+    let trace = scratch("plotted.csv");
+    let trace_text = trace.display().to_string();
+    let out = rpl(&["run", &program, "--trace", &trace_text]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    // One joint value of 1e303 (the issue's case: it never finished), and the extremes.
+    for (row, value) in [(3, "1e303"), (4, "1.7e308"), (5, "-1.7e308")] {
+        let mut cells: Vec<&str> = lines[row].split(',').collect();
+        cells[1] = value;
+        cells[7] = value;
+        lines[row] = cells.join(",");
+    }
+    let huge = write("huge.csv", &(lines.join("\n") + "\n"));
+    for format in ["svg", "png"] {
+        let image = scratch(&format!("huge.{format}")).display().to_string();
+        let out = rpl_within(60, &["plot", &huge, "-o", &image]);
+        assert_eq!(out.status.code(), Some(0), "{format}: {}", stderr(&out));
+        assert!(std::fs::metadata(&image).unwrap().len() > 1000);
+    }
+    // A trace with a number that is not finite is refused, not plotted.
+    let mut cells: Vec<String> = lines[6].split(',').map(str::to_string).collect();
+    cells[2] = "inf".into();
+    lines[6] = cells.join(",");
+    let bad = write("inf.csv", &(lines.join("\n") + "\n"));
+    let out = rpl(&[
+        "plot",
+        &bad,
+        "-o",
+        &scratch("inf.svg").display().to_string(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("not a finite number"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn eval_never_prints_an_infinity() {
+    let out = rpl(&["eval", "1e309"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stdout(&out));
+    assert!(stderr(&out).contains("rpl::syntax::number_out_of_range"));
+    assert!(!stdout(&out).contains("inf"));
+    let out = rpl(&["eval", "TRANS(1e308,0,0):TRANS(1e308,0,0)"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    assert!(
+        stderr(&out).contains("rpl::runtime::overflow"),
+        "{}",
+        stderr(&out)
+    );
+    let out = rpl(&["eval", "VAL(\"1e309\")"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+}
+
+#[test]
+fn fmt_refuses_a_literal_that_overflows_and_keeps_the_file() {
+    let text = ".PROGRAM main()\n    x = 1e309\n.END\n";
+    let file = write("overflow.rpl", text);
+    let out = rpl(&["fmt", &file]);
+    assert_ne!(out.status.code(), Some(0));
+    assert!(
+        stderr(&out).contains("rpl::syntax::number_out_of_range"),
+        "{}",
+        stderr(&out)
+    );
+    // Before, the file was rewritten with `x = 1e999`.
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), text);
+}
+
+#[test]
+fn fk_refuses_a_pose_that_overflows() {
+    // Two prismatic joints along one axis: their values add up.
+    let robot = write(
+        "stacked.robot.toml",
+        "name = \"stacked\"\ndh = \"standard\"\n\
+         [[joints]]\ntype = \"prismatic\"\na = 0\nalpha = 0\nd = 0\ntheta = 0\nlimits = [0, 1000]\n\
+         [[joints]]\ntype = \"prismatic\"\na = 0\nalpha = 0\nd = 0\ntheta = 0\nlimits = [0, 1000]\n",
+    );
+    let out = rpl(&["fk", "--robot", &robot, "--joints", "1.7e308,1.7e308"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stdout(&out));
+    assert!(!stdout(&out).contains("inf"), "{}", stdout(&out));
+    assert!(
+        stderr(&out).contains("not a finite number"),
+        "{}",
+        stderr(&out)
+    );
+    // Within range it answers: 100 + 200 along z.
+    let out = rpl(&["fk", "--robot", &robot, "--joints", "100,200", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout(&out).contains("300"), "{}", stdout(&out));
+}
+
+#[test]
+fn ik_far_out_of_reach_says_by_how_much_in_numbers() {
+    for robot in ["puma560", "ur5", "scara"] {
+        let out = rpl(&["ik", "--robot", robot, "--pose", "1e308,1e308,0,0,0,0"]);
+        assert_eq!(out.status.code(), Some(1), "{robot}: {}", stdout(&out));
+        let text = stderr(&out);
+        assert!(text.contains("out_of_reach"), "{robot}: {text}");
+        assert!(
+            !text.contains("inf") && !text.contains("NaN"),
+            "{robot}: {text}"
+        );
+    }
+}
+
+#[test]
+fn a_huge_robot_file_is_refused_by_every_command() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/puma560.toml"))
+        .unwrap()
+        .replacen("a = 0\n", "a = 1e308\n", 1);
+    let robot = write("huge.robot.toml", &text);
+    let program = write(
+        "huge.rpl",
+        ".PROGRAM main()\n    MOVE #PPOINT(10, 10, 10, 10, 10, 10)\n.END\n",
+    );
+    for args in [
+        vec!["run", &program, "--robot", &robot, "--servo", "pid"],
+        vec!["fk", "--robot", &robot, "--joints", "0,0,0,0,0,0"],
+        vec!["ik", "--robot", &robot, "--pose", "500,0,400,0,180,0"],
+    ] {
+        let out = rpl(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stdout(&out));
+        assert!(
+            stderr(&out).contains("rpl::robot::out_of_range"),
+            "{}",
+            stderr(&out)
+        );
+    }
+}
+
+#[test]
+fn a_program_defined_twice_does_not_run_and_does_not_check() {
+    let file = write(
+        "twice.rpl",
+        ".PROGRAM main()\n    TYPE \"first\"\n.END\n.PROGRAM MAIN()\n    TYPE \"second\"\n.END\n",
+    );
+    let run = rpl(&["run", &file]);
+    assert_eq!(run.status.code(), Some(2), "{}", stdout(&run));
+    assert!(!stdout(&run).contains("first"), "{}", stdout(&run));
+    assert!(
+        stderr(&run).contains("rpl::syntax::duplicate_program"),
+        "{}",
+        stderr(&run)
+    );
+    let check = rpl(&["check", &file]);
+    assert_ne!(check.status.code(), Some(0));
+    let text = stdout(&check) + &stderr(&check);
+    assert!(text.contains("rpl::syntax::duplicate_program"), "{text}");
+}
