@@ -10,6 +10,8 @@ pub mod cli;
 pub mod diagnostic;
 pub mod format;
 pub mod fsutil;
+#[doc(hidden)]
+pub mod fuzz_support;
 pub mod geometry;
 pub mod golden;
 pub mod interp;

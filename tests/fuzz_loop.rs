@@ -2,7 +2,13 @@
 //! nesting) never make the lexer or parser panic, overflow the stack or hang, and every
 //! diagnostic points inside the source on character boundaries (so it renders).
 //!
-//! Fixed seed; `RPL_PROPTEST_CASES` scales the number of mutants (default 300).
+//! The whole pipeline too: mutated programs run as `rpl run` runs them (under a step budget and
+//! a wall-clock cap per input), and mutated robot and cell files load or are refused, a loaded
+//! one then running a program of every kind of motion (`rpl::fuzz_support`, shared with the
+//! cargo-fuzz targets). Mutants include hostile numbers (1e308, 1e309, NaN, -0, ...).
+//!
+//! Fixed seed; `RPL_PROPTEST_CASES` scales the number of mutants (default 300 for the front
+//! end, a tenth of that for each whole-pipeline loop).
 
 use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
@@ -219,4 +225,231 @@ fn nesting_at_the_limits_parses_cleanly() {
         "END\n".repeat(blocks)
     );
     assert!(parse(&source).diagnostics.is_empty());
+}
+
+// ---- the whole pipeline: `rpl run`, robot files, cell files ----
+
+/// Numbers that have broken things: the largest and smallest doubles, values that overflow to
+/// infinity, zero of both signs, NaN and infinity spelled out, huge integers, and numbers just
+/// past the documented file ranges.
+const HOSTILE_NUMBERS: &[&str] = &[
+    "1e308",
+    "-1e308",
+    "1.7976931348623157e308",
+    "1e309",
+    "-1e999",
+    "4.9e-324",
+    "1e-300",
+    "0",
+    "-0",
+    "-0.0",
+    "nan",
+    "inf",
+    "-inf",
+    "1e200",
+    "99999999999999999999",
+    "9007199254740993",
+    "0x7fffffffffffffff",
+    "100001",
+    "-100001",
+    "3601",
+    "1e7",
+    "0.0001",
+    "-1",
+    "1e-9",
+    "360.5",
+];
+
+/// Replaces one number of `text` (a run of digits, with its sign, point and exponent) by a
+/// hostile one.
+fn hostile_number(rng: &mut ChaCha8Rng, text: &str) -> String {
+    let bytes = text.as_bytes();
+    let starts: Vec<usize> = (0..bytes.len())
+        .filter(|&i| bytes[i].is_ascii_digit() && (i == 0 || !bytes[i - 1].is_ascii_alphanumeric()))
+        .collect();
+    let Some(&start) = starts.choose(rng) else {
+        return text.to_string();
+    };
+    let mut end = start;
+    while end < bytes.len() && (bytes[end].is_ascii_alphanumeric() || b".+-_".contains(&bytes[end]))
+    {
+        end += 1;
+    }
+    let start = if start > 0 && bytes[start - 1] == b'-' {
+        start - 1
+    } else {
+        start
+    };
+    let number = HOSTILE_NUMBERS.choose(rng).expect("numbers");
+    format!("{}{number}{}", &text[..start], &text[end..])
+}
+
+/// One mutant of a file of `sources`: hostile numbers (one to three), or the byte-level
+/// mutations of the front-end loop, or both.
+fn mutant(rng: &mut ChaCha8Rng, sources: &[String]) -> String {
+    match rng.random_range(0..3) {
+        0 => {
+            let mut text = sources.choose(rng).expect("corpus").clone();
+            for _ in 0..rng.random_range(1..4) {
+                text = hostile_number(rng, &text);
+            }
+            text
+        }
+        1 => mutate(rng, sources),
+        _ => {
+            let text = mutate(rng, sources);
+            hostile_number(rng, &text)
+        }
+    }
+}
+
+/// The files of `dir` (relative to the crate) whose names end in one of `suffixes`, sorted.
+fn files(dir: &str, suffixes: &[&str]) -> Vec<String> {
+    let dir = format!("{}/{dir}", env!("CARGO_MANIFEST_DIR"));
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .expect("a corpus directory")
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|path| {
+            let name = path.to_string_lossy();
+            suffixes.iter().any(|suffix| name.ends_with(suffix))
+        })
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|path| std::fs::read_to_string(path).expect("a corpus file"))
+        .collect()
+}
+
+/// Wall-clock cap of one input (a debug build on a shared 2-core machine): a run of 20,000
+/// steps takes well under a second; one that takes this long is a hang.
+const WALL_CAP: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// Runs `check(input)` in its own thread within [`WALL_CAP`]; a panic or a hang fails the
+/// test with the input.
+fn within_cap<T: Send + 'static>(
+    what: &str,
+    input: String,
+    check: impl FnOnce(&str) -> T + Send + 'static,
+) -> T {
+    let (send, receive) = std::sync::mpsc::channel();
+    let shown = input.clone();
+    let worker = std::thread::spawn(move || {
+        let out = check(&input);
+        let _ = send.send(());
+        out
+    });
+    match receive.recv_timeout(WALL_CAP) {
+        Ok(()) => worker.join().expect("finished"),
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+            panic!("{what} panicked on:\n{shown}")
+        }
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+            panic!("{what} took more than {WALL_CAP:?} on:\n{shown}")
+        }
+    }
+}
+
+#[test]
+fn mutated_programs_run_within_the_step_budget() {
+    use rpl::fuzz_support::{Ended, STEPS, run_program};
+    let mut sources = files("programs", &[".rpl"]);
+    sources.extend(files("tests/programs/run", &[".rpl"]));
+    sources.extend(files("tests/programs", &[".rpl", ".v2"]));
+    let robot = rpl::robot::builtin_robot("puma560").unwrap();
+    let cell = rpl::cell::builtin_cell("tower").unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5250_4c22);
+    // A run is dearer than a parse: a tenth of the front end's cases (30 by default).
+    let cases = (cases() / 10).max(1);
+    let (mut finished, mut failed) = (0, 0);
+    for case in 0..cases {
+        let source = mutant(&mut rng, &sources);
+        let servo = if case % 4 == 3 {
+            rpl::sim::servo::ServoMode::Pid
+        } else {
+            rpl::sim::servo::ServoMode::Ideal
+        };
+        let (robot, cell) = (robot.clone(), cell.clone());
+        let ended = within_cap("rpl run", source, move |source| {
+            run_program(source, &robot, &cell, servo, STEPS)
+        });
+        match ended {
+            Ended::Finished => finished += 1,
+            Ended::Failed => failed += 1,
+            Ended::NotLoaded => {}
+        }
+    }
+    // The mutants must reach the interpreter, not only the parser.
+    assert!(
+        finished + failed > cases / 4,
+        "{finished} finished, {failed} failed of {cases}"
+    );
+}
+
+#[test]
+fn mutated_robot_files_load_or_are_refused_with_a_diagnostic() {
+    let sources = files("robots", &[".toml"]);
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5250_4c23);
+    let cases = (cases() / 10).max(1);
+    let mut loaded = 0;
+    for _ in 0..cases {
+        let text = mutant(&mut rng, &sources);
+        let robot = within_cap("a robot file", text, |text| {
+            rpl::fuzz_support::robot_file(text, 5_000).is_some()
+        });
+        loaded += usize::from(robot);
+    }
+    // Some mutants keep a loadable robot (a number changed within its range).
+    assert!(loaded > 0 || cases < 10, "{loaded} of {cases} loaded");
+}
+
+#[test]
+fn mutated_cell_files_load_or_are_refused_with_a_diagnostic() {
+    let mut sources = files("cells", &[".toml"]);
+    sources.extend(files("programs", &[".cell.toml"]));
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5250_4c24);
+    let cases = (cases() / 10).max(1);
+    let mut loaded = 0;
+    for _ in 0..cases {
+        let text = mutant(&mut rng, &sources);
+        let cell = within_cap("a cell file", text, |text| {
+            rpl::fuzz_support::cell_file(text, 5_000).is_some()
+        });
+        loaded += usize::from(cell);
+    }
+    assert!(loaded > 0 || cases < 10, "{loaded} of {cases} loaded");
+}
+
+/// Inputs the loops (or cargo fuzz) once crashed on, kept as regression tests:
+/// `tests/fuzz_regressions/*.robot.toml`, `*.cell.toml` and `*.rpl`.
+#[test]
+fn inputs_found_by_fuzzing_stay_fixed() {
+    let dir = format!("{}/tests/fuzz_regressions", env!("CARGO_MANIFEST_DIR"));
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .expect("the regressions directory")
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty());
+    let robot = rpl::robot::builtin_robot("puma560").unwrap();
+    let cell = rpl::cell::builtin_cell("tower").unwrap();
+    for path in paths {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let name = path.display().to_string();
+        let (robot, cell) = (robot.clone(), cell.clone());
+        within_cap(&name.clone(), text, move |text| {
+            if name.ends_with(".robot.toml") {
+                rpl::fuzz_support::robot_file(text, 5_000);
+            } else if name.ends_with(".cell.toml") {
+                rpl::fuzz_support::cell_file(text, 5_000);
+            } else {
+                for servo in [
+                    rpl::sim::servo::ServoMode::Ideal,
+                    rpl::sim::servo::ServoMode::Pid,
+                ] {
+                    rpl::fuzz_support::run_program(text, &robot, &cell, servo, 20_000);
+                }
+            }
+        });
+    }
 }

@@ -626,6 +626,11 @@ fn nearest_turn(v: f64, reference: f64, limits: [f64; 2]) -> f64 {
             best = Some(x);
         }
     }
+    // Shifting by turns and back rounds: a value inside a range whose bound is a hair from it
+    // (a limit of 4.9e-324) may land outside; the value itself is then the answer.
+    if best.is_none() && inside(v) {
+        return v;
+    }
     best.unwrap_or_else(|| {
         [nearest - 360.0, nearest, nearest + 360.0]
             .into_iter()
@@ -644,7 +649,16 @@ fn numeric_near(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<IkSolution
                 joints: outcome.joints,
                 config: None,
             };
-            let (mut feasible, _) = within_limits(robot, &[cand], Some(seed));
+            // The solver keeps every joint within its limits; should the turn shifting of
+            // `within_limits` still refuse one, that is its limit error, never a panic.
+            let (mut feasible, violation) = within_limits(robot, &[cand], Some(seed));
+            if feasible.is_empty() {
+                return Err(violation.unwrap_or(IkError::NotConverged {
+                    iterations: 0,
+                    position_error_mm: f64::NAN,
+                    rotation_error_deg: f64::NAN,
+                }));
+            }
             Ok(feasible.remove(0))
         }
         Err(best) => Err(numeric_failure(robot, target, seed, &best)),
