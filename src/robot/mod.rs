@@ -189,7 +189,9 @@ impl Robot {
     }
 
     /// Whether every number of the model lies within the robot-file ranges
-    /// ([`ranges`]), as every robot a file gives does; the first one outside, as a reason.
+    /// ([`ranges`]; the base and tool frames within ±10¹² mm, since the planner's model has
+    /// the program's BASE and TOOL in them), as every robot a file gives does; the first one
+    /// outside, as a reason.
     /// For models built in code: the planner refuses a robot that fails this, since its
     /// kinematics could overflow.
     pub fn check_numbers(&self) -> Result<(), String> {
@@ -228,9 +230,16 @@ impl Robot {
                 return Err(format!("{} are reversed", name("limits")));
             }
         }
-        for (what, frame) in [("the base", &self.base), ("the tool", &self.tool)] {
+        // The planner's robot has the program's BASE and TOOL composed into these frames, so
+        // they are held to a wider bound than a file's: far enough for any cell, near enough
+        // that squares of coordinates stay finite.
+        let frame_range = Range::new(-1e12, 1e12, "mm");
+        for (what, frame) in [
+            ("the base (the robot file's [base] with BASE)", &self.base),
+            ("the tool (the robot file's [tool] with TOOL)", &self.tool),
+        ] {
             for &n in frame.translation.vector.iter() {
-                check(format!("{what}'s xyz"), n, ranges::LENGTH)?;
+                check(format!("{what} at"), n, frame_range)?;
             }
             if !frame.rotation.coords.iter().all(|c| c.is_finite()) {
                 return Err(format!("{what}'s rotation is not a number"));
