@@ -226,7 +226,7 @@ impl Robot {
                     check(name(key), n, range)?;
                 }
             }
-            if !(joint.limits[0] <= joint.limits[1]) {
+            if joint.limits[0] > joint.limits[1] {
                 return Err(format!("{} are reversed", name("limits")));
             }
         }
