@@ -246,6 +246,18 @@ fn the_joint_count_is_capped_at_32() {
     let rendered = render_plain(&err);
     assert!(rendered.contains("1000 joints"), "{rendered}");
     assert!(rendered.contains("32"), "{rendered}");
+    // The longest chain's numerical IK answers a target beyond its reach (32 links of 10 mm)
+    // at once, by how far, instead of after every restart.
+    let robot = parse_robot(&chain(32), "chain.toml").unwrap();
+    let far = rpl::geometry::trans(1000.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let seed = robot.ready.clone();
+    match rpl::kinematics::solve_near(&robot, &far, &seed, &Default::default()) {
+        Err(rpl::kinematics::IkError::OutOfReach { excess_mm }) => {
+            // Hand calculation: 1000 mm against 32 · 10 mm.
+            assert!((excess_mm - 680.0).abs() < 1e-9, "{excess_mm}");
+        }
+        other => panic!("expected out of reach, got {other:?}"),
+    }
 }
 
 #[test]

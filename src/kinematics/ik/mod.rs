@@ -642,7 +642,23 @@ fn nearest_turn(v: f64, reference: f64, limits: [f64; 2]) -> f64 {
     })
 }
 
+/// A target certainly beyond the reach bound fails at once, with the error the restarts would
+/// end in (25 solves of a long chain for nothing, seconds for 32 joints). The margin keeps a
+/// target on the boundary, a stretched arm, for the solver.
+fn certainly_out_of_reach(robot: &Robot, target: &Pose) -> Result<(), IkError> {
+    let distance = (robot.base.inverse() * target).translation.vector.norm();
+    let bound = numeric::reach_bound(robot);
+    if distance > bound * (1.0 + 1e-9) + 1e-6 {
+        Err(IkError::OutOfReach {
+            excess_mm: distance - bound,
+        })
+    } else {
+        Ok(())
+    }
+}
+
 fn numeric_near(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<IkSolution, IkError> {
+    certainly_out_of_reach(robot, target)?;
     match numeric::solve_with_restarts(robot, target, seed, true) {
         Ok(outcome) => {
             let cand = Candidate {
@@ -666,6 +682,7 @@ fn numeric_near(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<IkSolution
 }
 
 fn numeric_all(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<Vec<IkSolution>, IkError> {
+    certainly_out_of_reach(robot, target)?;
     let (found, best) = numeric::solve_many(robot, target, seed);
     if found.is_empty() {
         return Err(numeric_failure(robot, target, seed, &best));
