@@ -60,10 +60,13 @@ const SHORT: &str = ".PROGRAM main()\n    DRIVE 1, 10, 100\n.END\n";
 fn dt_outside_its_range_is_refused_by_rpl_itself() {
     let program = write("short.rpl", SHORT);
     for dt in ["-1", "-0.004", "0", "1e-9", "0.2", "NaN", "inf"] {
-        for command in ["run", "repl"] {
+        for command in ["run", "repl", "pendant"] {
             let mut args = vec![command];
-            if command == "run" {
+            if command != "repl" {
                 args.push(&program);
+            }
+            if command == "pendant" {
+                args.extend(["--script", "STOP"]);
             }
             args.extend(["--dt", dt]);
             let out = rpl(&args);

@@ -41,8 +41,8 @@ pub struct Args {
     /// Write the session's events (JSON Lines, as `rpl run --events`)
     #[arg(long)]
     pub events: Option<PathBuf>,
-    /// Control period, seconds
-    #[arg(long, default_value_t = 0.004)]
+    /// Control period, seconds: 0.0001 to 0.1 (0.1 to 100 ms)
+    #[arg(long, default_value_t = 0.004, allow_negative_numbers = true)]
     pub dt: f64,
 }
 
@@ -110,11 +110,8 @@ impl Outputs {
 }
 
 pub fn run(args: Args) -> Status {
-    if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 1.0) {
-        eprintln!(
-            "rpl pendant: --dt {} must be a period in seconds, above 0 and at most 1",
-            args.dt
-        );
+    if let Err(reason) = crate::trajectory::check_dt(args.dt) {
+        eprintln!("rpl pendant: --dt: {reason}");
         return Status::BadInput;
     }
     if args.json && args.script.is_none() {
