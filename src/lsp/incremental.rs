@@ -262,11 +262,8 @@ pub fn recheck(
         let start = diagnostic.span().start;
         let mut diagnostic = diagnostic.clone();
         shift.check(&mut diagnostic);
-        if start >= old_chunk.end
-            || start < old_chunk.start
-            || matches!(diagnostic, CheckDiagnostic::DuplicateProgram { .. })
-        {
-            // Outside the program, or on its `.PROGRAM` line (not edited).
+        if start >= old_chunk.end || start < old_chunk.start {
+            // Outside the program.
             checks.push(diagnostic);
         }
     }

@@ -365,8 +365,7 @@ impl Shift {
                 self.span(span);
                 self.opt_span(definition);
             }
-            CheckDiagnostic::DuplicateProgram { span, first, .. }
-            | CheckDiagnostic::DuplicateLabel { span, first, .. } => {
+            CheckDiagnostic::DuplicateLabel { span, first, .. } => {
                 self.span(span);
                 self.span(first);
             }
