@@ -138,6 +138,11 @@ pub fn reparse(analysis: &mut Analysis, edit: Span, new_text: &str) -> Option<Re
     }
     merged.extend(chunk.diagnostics);
     merged.extend(after);
+    // A program defined twice is a module-wide rule: found again over the new tree, in the
+    // order a whole parse gives.
+    merged.retain(|d| d.code != crate::parser::Code::DuplicateProgram);
+    crate::parser::duplicate_programs(&module.items, &mut merged);
+    merged.sort_by_key(|error| (error.span.start, error.span.end));
     analysis.parse.diagnostics = merged;
     // The index: the item's entries replaced, those after it moved (moving only touches
     // offsets from the end of the old text on, so entries before the item stay).

@@ -37,6 +37,7 @@ mod stmt;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
+pub(crate) use module::duplicate_programs;
 pub use module::{
     MAX_STRING_LENGTH, Parse, parse, parse_expression, parse_module, parse_statement_line,
 };

@@ -60,7 +60,7 @@ pub fn parse(source: &str) -> Parse {
 /// A module defines each program once: V+'s LOAD refuses a program whose name is already in
 /// memory (*Program already exists*, the one in memory stays), so a module that defines one
 /// twice does not load anywhere (`rpl run`, `rpl check`, `rpl test`, the monitor's LOAD).
-fn duplicate_programs(items: &[Item], errors: &mut Vec<SyntaxError>) {
+pub(crate) fn duplicate_programs(items: &[Item], errors: &mut Vec<SyntaxError>) {
     let mut first: std::collections::HashMap<&str, Span> = std::collections::HashMap::new();
     for item in items {
         let Item::Program(program) = item else {
