@@ -112,6 +112,46 @@ fn the_planner_refuses_every_non_finite_request() {
 }
 
 #[test]
+fn the_planner_takes_models_a_millionfold_beyond_the_file_ranges_and_no_further() {
+    // The dry run plans a line again with the joints' speed limits multiplied by 10^6 (its
+    // "slowed" and path-joint-limit findings); the planner's own guard must let that model
+    // through while still refusing one whose kinematics overflow.
+    let mut lifted = puma();
+    for joint in &mut lifted.joints {
+        joint.max_velocity *= 1e6;
+        joint.max_acceleration *= 1e6;
+    }
+    assert!(lifted.check_numbers().is_err(), "beyond a file's ranges");
+    let from = rpl::geometry::trans(500.0, 0.0, 400.0, 0.0, 180.0, 0.0);
+    let start = rpl::kinematics::solve_near(&lifted, &from, &lifted.ready, &Default::default())
+        .expect("reachable")
+        .joints;
+    let to = rpl::geometry::trans(500.0, 100.0, 400.0, 0.0, 180.0, 0.0);
+    let request = MotionRequest::line(to);
+    let trajectory = plan(&lifted, &start, &request, &PlanOptions::default()).expect("planned");
+    // 100 mm at the PUMA's nominal tool speed, the joints no longer binding: at least
+    // 100 / max_tool_speed seconds.
+    assert!(trajectory.duration() >= 100.0 / lifted.max_tool_speed);
+    // 10^11 mm is the widened length bound; 10^12 is past it.
+    let mut long = puma();
+    long.joints[1].a = 1e12;
+    let err = plan(
+        &long,
+        &long.ready.clone(),
+        &request,
+        &PlanOptions::default(),
+    )
+    .expect_err("refused");
+    let code = miette::Diagnostic::code(&err).unwrap().to_string();
+    assert_eq!(code, "rpl::motion::bad_robot", "{err}");
+    assert!(
+        err.to_string()
+            .contains("joint 2's a 1000000000000 is outside"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_line_far_out_of_reach_is_unreachable() {
     // Accepted before as a motion of 0 s that moved nothing (exit 0).
     let source = ".PROGRAM main()\n    MOVES TRANS(1e200, 0, 400, 0, 180, 0)\n.END\n";

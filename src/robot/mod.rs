@@ -70,6 +70,10 @@ pub struct Joint {
     /// The joint's servo model and gains (robot file `[joints.servo]`); `None`: the nominal
     /// model of [`ServoParams::nominal`].
     pub servo: Option<ServoParams>,
+    /// Radius of the link's capsule, mm (robot file `radius`, optional, ≥ 0; default 0: the
+    /// link's axis alone). `rpl check`'s dry run tests the link (the segments of this DH row,
+    /// see `crate::dryrun::links`) against the cell with it.
+    pub radius: f64,
 }
 
 impl Joint {
@@ -192,17 +196,32 @@ impl Robot {
     /// ([`ranges`]; the base and tool frames within ±10¹² mm, since the planner's model has
     /// the program's BASE and TOOL in them), as every robot a file gives does; the first one
     /// outside, as a reason.
-    /// For models built in code: the planner refuses a robot that fails this, since its
-    /// kinematics could overflow.
     pub fn check_numbers(&self) -> Result<(), String> {
+        self.check_ranges(|range| range)
+    }
+
+    /// Whether the planner can plan for the model without overflowing: every number within
+    /// the robot-file ranges widened a millionfold ([`ranges::widened`]; the base and tool
+    /// frames within ±10¹² mm), the first one outside as a reason. Wider than a file's ranges
+    /// because models built in code go beyond them on purpose: the dry run plans a path again
+    /// with the joints' speed limits multiplied by 10⁶ to see what they cost.
+    pub fn check_plannable(&self) -> Result<(), String> {
+        self.check_ranges(ranges::widened)
+    }
+
+    fn check_ranges(
+        &self,
+        adjust: impl Fn(crate::bounds::Range) -> crate::bounds::Range,
+    ) -> Result<(), String> {
         use crate::bounds::Range;
-        let check = |what: String, n: f64, range: Range| {
+        let within = |what: String, n: f64, range: Range| {
             if range.contains(n) {
                 Ok(())
             } else {
                 Err(format!("{what} {}", range.refusal(n)))
             }
         };
+        let check = |what: String, n: f64, range: Range| within(what, n, adjust(range));
         if self.joints.is_empty() || self.joints.len() > MAX_JOINTS {
             return Err(format!(
                 "{} joints (a robot has 1 to {MAX_JOINTS})",
@@ -239,7 +258,7 @@ impl Robot {
             ("the tool (the robot file's [tool] with TOOL)", &self.tool),
         ] {
             for &n in frame.translation.vector.iter() {
-                check(format!("{what} at"), n, frame_range)?;
+                within(format!("{what} at"), n, frame_range)?;
             }
             if !frame.rotation.coords.iter().all(|c| c.is_finite()) {
                 return Err(format!("{what}'s rotation is not a number"));

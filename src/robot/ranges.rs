@@ -72,3 +72,37 @@ pub fn for_joint(key: &str, kind: JointKind) -> Option<Range> {
         _ => of_key(key),
     }
 }
+
+/// `range` widened a millionfold, the bounds within which the planner still cannot overflow
+/// (`Robot::check_plannable`): a bound away from zero moves a millionfold towards it, any
+/// other a millionfold away (lengths to ±10¹¹ mm, joint speeds from 10⁻⁹ deg/s).
+pub fn widened(range: Range) -> Range {
+    let widen = |bound: f64, toward_zero: bool| {
+        if toward_zero {
+            bound * 1e-6
+        } else {
+            bound * 1e6
+        }
+    };
+    Range {
+        min: widen(range.min, range.min > 0.0),
+        max: widen(range.max, range.max < 0.0),
+        unit: range.unit,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn widened_ranges_move_each_bound_a_millionfold_outwards() {
+        assert_eq!(
+            (widened(LENGTH).min, widened(LENGTH).max),
+            (-100_000.0 * 1e6, 100_000.0 * 1e6)
+        );
+        let speed = widened(REVOLUTE_VELOCITY);
+        assert_eq!((speed.min, speed.max), (0.001 * 1e-6, 10_000.0 * 1e6));
+        assert_eq!((widened(DAMPING).min, widened(DAMPING).max), (0.0, 1e15));
+    }
+}

@@ -374,7 +374,7 @@ fn plan_inner(
         });
     }
     robot
-        .check_numbers()
+        .check_plannable()
         .map_err(|reason| PlanError::BadRobot { reason })?;
     let speed = percent_fraction("SPEED", request.speed.percent)?;
     let accel = percent_fraction("ACCEL", request.accel_percent)?;
