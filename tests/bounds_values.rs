@@ -157,7 +157,12 @@ fn a_for_loop_that_overflows_is_an_error() {
     let source =
         ".PROGRAM main()\n    FOR x = 1e308 TO 1.7e308 STEP 1e308\n        TYPE x\n    END\n.END\n";
     let (code, text) = run(source, &[]).unwrap_err();
-    assert_eq!(code, "rpl::runtime::bad_argument", "{text}");
+    assert_eq!(code, "rpl::runtime::overflow", "{text}");
+    assert!(text.contains("FOR (the next value"), "{text}");
+    assert!(
+        text.contains("values.rpl:4"),
+        "at the END that adds the STEP: {text}"
+    );
 }
 
 #[test]

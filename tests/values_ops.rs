@@ -186,10 +186,20 @@ fn division_by_zero_and_overflow_are_errors() {
         code(binary(BinaryOp::Pow, &r(-8.0), &r(0.5))),
         "rpl::runtime::bad_argument"
     );
-    assert_eq!(
-        code(binary(BinaryOp::Mul, &r(1e300), &r(1e300))),
-        "rpl::runtime::bad_argument"
-    );
+    // 1e600 is beyond a double: V+'s *Arithmetic overflow*, one code with the functions'.
+    for (op, a, b) in [
+        (BinaryOp::Mul, 1e300, 1e300),
+        (BinaryOp::Add, 1.7e308, 1.7e308),
+        (BinaryOp::Sub, -1.7e308, 1.7e308),
+        (BinaryOp::Div, 1e300, 1e-300),
+        (BinaryOp::Pow, 10.0, 309.0),
+    ] {
+        assert_eq!(
+            code(binary(op, &r(a), &r(b))),
+            "rpl::runtime::overflow",
+            "{op:?} {a} {b}"
+        );
+    }
 }
 
 #[test]

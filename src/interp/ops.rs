@@ -217,23 +217,25 @@ fn arithmetic(
     finite(sym, f(a, b))
 }
 
-/// Overflow to infinity is reported, so no infinity or NaN ever becomes a value. (Operands are
-/// finite, as every value is, so a non-finite result of `+ - * / ^` is an overflow: the
-/// infinity minus infinity that gives NaN cannot be written.)
+/// Overflow to infinity is reported, so no infinity or NaN ever becomes a value: an infinite
+/// result is `rpl::runtime::overflow`, as a function's or a composition's is (V+ has the one
+/// *Arithmetic overflow* for all of them). Operands are finite, as every value is, so a NaN
+/// cannot arise from `+ - * / ^` (the infinity minus infinity that gives one cannot be
+/// written); should one, it is a bad operand rather than a value.
 fn finite(sym: &str, x: f64) -> Result<Value, ValueError> {
     if x.is_finite() {
         Ok(Value::Real(x))
-    } else {
+    } else if x.is_nan() {
         Err(ValueError::bad_argument(
             sym,
             1,
-            if x.is_nan() {
-                "the result is not a number"
-            } else {
-                "the result overflows"
-            },
+            "the result is not a number",
             "keep results below about 1.8e308",
         ))
+    } else {
+        Err(ValueError::Overflow {
+            operation: sym.to_string(),
+        })
     }
 }
 

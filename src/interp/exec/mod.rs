@@ -133,7 +133,16 @@ impl Engine {
                     &Value::Real(value),
                     &Value::Real(step),
                 )
-                .map_err(|e| RuntimeError::new(e, instr.span))?;
+                .map_err(|e| {
+                    // The loop's END adds the STEP: say so rather than name a `+` nobody wrote.
+                    let e = match e {
+                        ValueError::Overflow { .. } => ValueError::Overflow {
+                            operation: "FOR (the next value, at the loop's END)".to_string(),
+                        },
+                        other => other,
+                    };
+                    RuntimeError::new(e, instr.span)
+                })?;
                 self.assign(variable, next)?;
                 Ok(Flow::Jump(*test))
             }
