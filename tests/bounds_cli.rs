@@ -259,3 +259,29 @@ fn a_program_defined_twice_does_not_run_and_does_not_check() {
     let text = stdout(&check) + &stderr(&check);
     assert!(text.contains("rpl::syntax::duplicate_program"), "{text}");
 }
+
+#[test]
+fn rpl_check_reports_a_motion_longer_than_an_hour_with_the_planners_code_and_help() {
+    // 100 mm at 1e-4 mm/s: 10^6 s. The dry run called it `rpl::dryrun::bad_motion` with the
+    // help "see the planner's message" before; it is the planner's own error, with its help.
+    let file = write(
+        "forever_line.rpl",
+        ".PROGRAM main()\n    MOVE TRANS(500, 0, 400, 0, 180, 0)\n    SPEED 1E-4 MMPS\n    MOVES TRANS(500, 100, 400, 0, 180, 0)\n    TYPE \"after\"\n.END\n",
+    );
+    let check = rpl(&["check", &file, "--format", "json"]);
+    assert_eq!(check.status.code(), Some(1), "{}", stderr(&check));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&check)).expect("JSON");
+    let problems: Vec<&serde_json::Value> = report["diagnostics"]
+        .as_array()
+        .expect("diagnostics")
+        .iter()
+        .collect();
+    assert_eq!(problems.len(), 1, "{problems:?}");
+    let problem = problems[0];
+    assert_eq!(problem["code"], "rpl::motion::too_long", "{problem}");
+    assert_eq!(problem["line"], 4, "{problem}");
+    let message = problem["message"].as_str().unwrap();
+    assert!(message.contains("1000000.000 s"), "{message}");
+    let help = problem["help"].as_str().unwrap();
+    assert!(help.contains("raise SPEED"), "{help}");
+}

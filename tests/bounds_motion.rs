@@ -174,7 +174,7 @@ fn a_motion_longer_than_an_hour_is_refused_with_its_duration() {
     assert_eq!(code_of(&ended), "rpl::motion::too_long", "{ended:?}");
     let (_, text) = ended.unwrap_err();
     // Hand calculation: the cruise is 100 mm / 1e-4 mm/s = 10^6 s (the ramps add 5e-8 s).
-    assert!(text.contains("1000000"), "{text}");
+    assert!(text.contains("would take 1000000.000 s"), "{text}");
     assert!(text.contains("3600"), "{text}");
     // A joint move too: 10 degrees at 0.00001 % of 100 deg/s is 10^6 s.
     let source =

@@ -164,7 +164,8 @@ pub fn target_problem(
 }
 
 /// Explains a refused motion: `kind` from `start` with `config`, refused with `error`.
-/// `None` for errors that are not the planner's (the caller keeps the engine's message).
+/// `None` for errors that are not the planner's, and for the planner's that need no
+/// explanation beyond their own (the caller keeps the engine's message, code and help).
 pub fn explain_refusal(
     robot: &Robot,
     kind: &MotionKind,
@@ -212,7 +213,10 @@ pub fn explain_refusal(
             "the straight or circular path leaves the joint range: use a joint move, or another path",
         ));
     }
-    Some(match plan_error {
+    // Errors the dry run has no better words for (a motion longer than an hour, a control
+    // period or a setting out of range, a robot model beyond what can be planned) keep the
+    // planner's own code and help.
+    let explanation = match plan_error {
         PlanError::JointLimit {
             joint,
             value,
@@ -273,12 +277,9 @@ pub fn explain_refusal(
             ),
             "keep the straight or circular path inside the robot's workspace",
         ),
-        other => explained(
-            "rpl::dryrun::bad_motion",
-            other.to_string(),
-            "see the planner's message",
-        ),
-    })
+        _ => return None,
+    };
+    Some(explanation)
 }
 
 /// The worst joint-limit excess along a path.

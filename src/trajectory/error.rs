@@ -136,7 +136,7 @@ pub enum PlanError {
     /// A motion that would last longer than a motion may ([`super::MAX_MOTION_DURATION`]).
     #[error(
         "the motion would take {} s, more than the {max} s a motion may last",
-        crate::bounds::readable(*duration)
+        seconds(*duration)
     )]
     #[diagnostic(
         code(rpl::motion::too_long),
@@ -167,4 +167,14 @@ pub enum PlanError {
         help("plan Cartesian motions with a solver for the robot")
     )]
     NoSolver { kind: &'static str },
+}
+
+/// A duration as a message gives it: to the millisecond (`1000000.000`), or in exponent form
+/// when that would be a long row of digits (`1e300`); `inf` for a speed that rounds to zero.
+fn seconds(duration: f64) -> String {
+    if duration.is_finite() && duration.abs() < 1e12 {
+        format!("{duration:.3}")
+    } else {
+        crate::bounds::readable(duration)
+    }
 }
