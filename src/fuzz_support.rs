@@ -191,3 +191,47 @@ pub fn cell_file(text: &str, steps: u64) -> Option<Cell> {
     run_program(CELL_PROGRAM, &robot, &cell, ServoMode::Ideal, steps);
     Some(cell)
 }
+
+/// Dry-runs `source` as `rpl check` and the language server do (parsed, no syntax errors, its
+/// first program in `cell` on `robot`, at most `steps` steps): every problem has a code and a
+/// span inside the text on character boundaries, and every number of the report is finite
+/// (the JSON and SARIF reports would print a NaN as `null`).
+pub fn check_program(source: &str, robot: &Robot, cell: &Cell, steps: u64) -> Ended {
+    let (module, syntax) = crate::parser::parse_module(source);
+    if syntax.iter().any(|d| d.is_error()) {
+        return Ended::NotLoaded;
+    }
+    let options = crate::dryrun::Options {
+        step_budget: steps,
+        ..crate::dryrun::Options::default()
+    };
+    let report = crate::dryrun::run(&module, source, "fuzz.rpl", robot, cell, &options);
+    for problem in &report.problems {
+        assert!(problem.code.starts_with("rpl::"), "{problem:?}");
+        let span = problem.span;
+        assert!(
+            span.start <= span.end
+                && span.end <= source.len()
+                && source.is_char_boundary(span.start)
+                && source.is_char_boundary(span.end),
+            "{problem:?}"
+        );
+        assert!(problem.t.is_none_or(f64::is_finite), "{problem:?}");
+    }
+    assert!(report.cycle_time.is_finite(), "cycle time");
+    assert!(report.path_length.is_finite(), "tool path length");
+    if let Some(margin) = &report.joint_margin {
+        assert!(
+            margin.margin.is_finite() && margin.value.is_finite(),
+            "{margin:?}"
+        );
+    }
+    if let Some(lowest) = &report.manipulability {
+        assert!(lowest.value.is_finite(), "{lowest:?}");
+    }
+    if report.errors() == 0 {
+        Ended::Finished
+    } else {
+        Ended::Failed
+    }
+}

@@ -3,7 +3,8 @@
 //! diagnostic points inside the source on character boundaries (so it renders).
 //!
 //! The whole pipeline too: mutated programs run as `rpl run` runs them (under a step budget and
-//! a wall-clock cap per input), and mutated robot and cell files load or are refused, a loaded
+//! a wall-clock cap per input) and dry-run as `rpl check` and the language server dry-run them,
+//! and mutated robot and cell files load or are refused, a loaded
 //! one then running a program of every kind of motion (`rpl::fuzz_support`, shared with the
 //! cargo-fuzz targets). Mutants include hostile numbers (1e308, 1e309, NaN, -0, ...).
 //!
@@ -384,6 +385,28 @@ fn mutated_programs_run_within_the_step_budget() {
         finished + failed > cases / 4,
         "{finished} finished, {failed} failed of {cases}"
     );
+}
+
+#[test]
+fn mutated_programs_dry_run_within_the_step_budget() {
+    // `rpl check` and the language server (on every edit) dry-run what the user typed.
+    use rpl::fuzz_support::{Ended, STEPS, check_program};
+    let mut sources = files("programs", &[".rpl"]);
+    sources.extend(files("tests/programs/check", &[".rpl"]));
+    let robot = rpl::robot::builtin_robot("puma560").unwrap();
+    let cell = rpl::cell::builtin_cell("tower").unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5250_4c25);
+    let cases = (cases() / 10).max(1);
+    let mut reached = 0;
+    for _ in 0..cases {
+        let source = mutant(&mut rng, &sources);
+        let (robot, cell) = (robot.clone(), cell.clone());
+        let ended = within_cap("rpl check", source, move |source| {
+            check_program(source, &robot, &cell, STEPS)
+        });
+        reached += usize::from(ended != Ended::NotLoaded);
+    }
+    assert!(reached > cases / 4, "{reached} of {cases} dry-run");
 }
 
 #[test]
