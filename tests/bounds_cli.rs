@@ -247,8 +247,10 @@ fn a_program_defined_twice_does_not_run_and_does_not_check() {
         ".PROGRAM main()\n    TYPE \"first\"\n.END\n.PROGRAM MAIN()\n    TYPE \"second\"\n.END\n",
     );
     let run = rpl(&["run", &file]);
-    assert_eq!(run.status.code(), Some(2), "{}", stdout(&run));
-    assert!(!stdout(&run).contains("first"), "{}", stdout(&run));
+    // Since the program memory (issue 20) `rpl run` loads a module as V+'s LOAD does: a
+    // program that is already in memory stays, the second definition is refused with the
+    // same diagnostic `rpl check` gives, and the rest runs (exit status 0). Never the second.
+    assert!(!stdout(&run).contains("second"), "{}", stdout(&run));
     assert!(
         stderr(&run).contains("rpl::syntax::duplicate_program"),
         "{}",

@@ -148,7 +148,8 @@ fn a_prompt_answer_that_overflows_is_an_error() {
     let source = ".PROGRAM main()\n    PROMPT \"How many? \", n\n    TYPE n\n.END\n";
     assert_eq!(run(source, &["42"]).unwrap(), ["42"]);
     let (code, text) = run(source, &["1e999"]).unwrap_err();
-    assert_eq!(code, "rpl::runtime::bad_argument", "{text}");
+    // Not a number a real can hold: PROMPT's bad input (V+ -456), as any other non-number.
+    assert_eq!(code, "rpl::runtime::bad_input", "{text}");
     assert!(text.contains("values.rpl:2"), "{text}");
 }
 

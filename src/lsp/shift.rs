@@ -121,6 +121,69 @@ impl Shift {
         }
     }
 
+    /// A V+ system statement's operands.
+    fn system(self, system: &mut SystemStmt) {
+        use SystemStmt as S;
+        match system {
+            S::Timer { timer, value } => {
+                self.expr(timer);
+                self.expr(value);
+            }
+            S::Execute {
+                task,
+                program,
+                args,
+                cycles,
+                step,
+                ..
+            } => {
+                self.opt(task);
+                if let Some(program) = program {
+                    self.name(program);
+                }
+                self.opts(args);
+                self.opt(cycles);
+                self.opt(step);
+            }
+            S::Abort { task } | S::Kill { task } | S::Release { task } | S::Event { task, .. } => {
+                self.opt(task)
+            }
+            S::WaitEvent { mask, timeout } => {
+                self.opt(mask);
+                self.opt(timeout);
+            }
+            S::Attach { lun, mode, device } => {
+                self.opt(lun);
+                self.opt(mode);
+                self.opt(device);
+            }
+            S::Detach { lun } => self.opt(lun),
+            S::Select { device, unit } => {
+                self.name(device);
+                self.expr(unit);
+            }
+            S::Enable { switches, .. } => self.exprs(switches),
+            S::SetSwitch {
+                switch: name,
+                value,
+            }
+            | S::Parameter {
+                parameter: name,
+                value,
+            } => {
+                self.expr(name);
+                self.expr(value);
+            }
+            S::Calibrate { mode, status } => {
+                self.opt(mode);
+                if let Some(status) = status {
+                    self.target(status);
+                }
+            }
+            S::Brake | S::EStop => {}
+        }
+    }
+
     fn opt(self, expr: &mut Option<Expr>) {
         if let Some(expr) = expr {
             self.expr(expr);
@@ -157,6 +220,7 @@ impl Shift {
             }
             ExprKind::Paren(inner) => self.expr(inner),
             ExprKind::Number(_)
+            | ExprKind::Radix { .. }
             | ExprKind::String(_)
             | ExprKind::Constant(_)
             | ExprKind::Format(_)
@@ -198,10 +262,16 @@ impl Shift {
         self.span(&mut stmt.span);
         self.comment(&mut stmt.comment);
         match &mut stmt.kind {
+            StmtKind::Tolerance { tolerance, .. } => self.opt(tolerance),
+            StmtKind::LoopJump { .. } => {}
+            StmtKind::Calls { program, args } => {
+                self.expr(program);
+                self.opts(args);
+            }
+            StmtKind::System(system) => self.system(system),
             StmtKind::Empty
             | StmtKind::Break
             | StmtKind::Config(_)
-            | StmtKind::Tolerance { .. }
             | StmtKind::Return
             | StmtKind::Pause
             | StmtKind::Halt
@@ -234,7 +304,12 @@ impl Shift {
                 self.expr(speed);
                 self.opt(rotation);
             }
-            StmtKind::Accel { accel, decel } => {
+            StmtKind::Accel {
+                profile,
+                accel,
+                decel,
+            } => {
+                self.opt(profile);
                 self.opt(accel);
                 self.opt(decel);
             }
@@ -248,7 +323,7 @@ impl Shift {
                 }
             }
             StmtKind::Signal { signals } => self.exprs(signals),
-            StmtKind::Wait { condition } => self.expr(condition),
+            StmtKind::Wait { condition } => self.opt(condition),
             StmtKind::React {
                 signal,
                 program,
@@ -276,7 +351,9 @@ impl Shift {
                 }
                 self.clause(end);
             }
-            StmtKind::IfGoto { condition, target } => {
+            StmtKind::IfGoto {
+                condition, target, ..
+            } => {
                 self.expr(condition);
                 self.span(&mut target.span);
             }
@@ -339,9 +416,11 @@ impl Shift {
                 self.opts(args);
             }
             StmtKind::Type { items } => self.opts(items),
-            StmtKind::Prompt { text, target } => {
-                self.expr(text);
-                self.target(target);
+            StmtKind::Prompt { text, targets } => {
+                self.opt(text);
+                for target in targets {
+                    self.target(target);
+                }
             }
             StmtKind::Fail { message } => self.opt(message),
             StmtKind::Error { body } => self.stmts(body),

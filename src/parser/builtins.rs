@@ -87,30 +87,32 @@ builtins! {
     Len => "LEN", 1, Some(1), "`LEN($s)`";
     Mid => "$MID", 3, Some(3), "`$MID($s, i, n)`";
     Val => "VAL", 1, Some(1), "`VAL($s)`";
+    Accel => "ACCEL", 1, Some(1), "`ACCEL(select)`: 0 profile, 1 acceleration, 2 deceleration, 3 and 4 their maxima (percent)";
+    IntB => "INTB", 1, Some(2), "`INTB($s, first)`: two bytes as a signed 16-bit integer, most significant first";
+    IntBStr => "$INTB", 1, Some(1), "`$INTB(x)`: the low 16 bits of INT(x) as two bytes";
+    LngB => "LNGB", 1, Some(2), "`LNGB($s, first)`: four bytes as a signed 32-bit integer";
+    LngBStr => "$LNGB", 1, Some(1), "`$LNGB(x)`: the low 32 bits of INT(x) as four bytes";
+    FltB => "FLTB", 1, Some(2), "`FLTB($s, first)`: four bytes as an IEEE single-precision number";
+    FltBStr => "$FLTB", 1, Some(1), "`$FLTB(x)`: x as four bytes, IEEE single precision";
+    DblB => "DBLB", 1, Some(2), "`DBLB($s, first)`: eight bytes as an IEEE double-precision number";
+    DblBStr => "$DBLB", 1, Some(1), "`$DBLB(x)`: x as eight bytes, IEEE double precision";
+    ErrorText => "$ERROR", 1, Some(1), "`$ERROR(code)`: the V+ message of an error code";
+    Error => "ERROR", 0, Some(2), "`ERROR(task, select)`: the V+ code of the task's latest error (-1 or omitted: this task)";
+    Time => "$TIME", 0, Some(2), "`$TIME(date, time)`: date and time as `dd-mmm-yy hh:mm:ss`";
+    Last => "LAST", 1, Some(1), "`LAST(a[])`: the highest index of the array with a defined element, -1 if none";
+    Decode => "$DECODE", 2, Some(3), "`$DECODE($var, $breaks, mode)`: takes the leading substring off $var and returns it";
+    Task => "TASK", 0, Some(2), "`TASK(select, task)`: 0 this task's number, 1 a task's state (4 executing), 2 its status bits (2: robot attached)";
+    Status => "STATUS", 1, Some(1), "`STATUS($program)`: -1 not executing, -2 not defined, -4 not executable, -5 executing; \"\" this task's number";
+    GetEvent => "GET.EVENT", 0, Some(1), "`GET.EVENT(task)`: 1 when the task's event is set";
+    Priority => "PRIORITY", 0, Some(0), "`PRIORITY()`: the program priority (LOCK)";
+    State => "STATE", 1, Some(1), "`STATE(select)`: 1 the robot's state (7 under program control, 2 power off, 8 not calibrated), 2 the motion's, 9 its time left, 10 its percentage done";
+    Switch => "SWITCH", 1, Some(1), "`SWITCH(name)`: TRUE when the system switch is enabled";
+    Parameter => "PARAMETER", 1, Some(1), "`PARAMETER(name)`: the system parameter's value";
+    IoStat => "IOSTAT", 1, Some(2), "`IOSTAT(lun)`: the status of the last I/O on a logical unit (ATTACH: 1 attached, 0 pending, -602 robot held by another task)";
 }
 
 /// V+ functions a pasted program may use that RPL does not provide.
-pub const UNSUPPORTED_FUNCTIONS: &[&str] = &[
-    "STATE",
-    "SWITCH",
-    "TASK",
-    "IOSTAT",
-    "$ERROR",
-    "ERROR",
-    "$TIME",
-    "LAST",
-    "PARAMETER",
-    "$DECODE",
-    "$LNGB",
-    "$FLTB",
-    "STATUS",
-    "GETC",
-    "$INTB",
-    "INTB",
-    "$TRUNCATE",
-    "ID",
-    "PRIORITY",
-];
+pub const UNSUPPORTED_FUNCTIONS: &[&str] = &["GETC", "$TRUNCATE", "ID", "PENDANT"];
 
 impl Builtin {
     /// The built-in spelled `name` (any case, prefix included).
@@ -132,6 +134,7 @@ mod tests {
         assert_eq!(Builtin::lookup("#ppoint"), Some(Builtin::PPoint));
         assert_eq!(Builtin::lookup("$Mid"), Some(Builtin::Mid));
         assert_eq!(Builtin::lookup("MID"), None);
-        assert_eq!(Builtin::lookup("STATE"), None);
+        assert_eq!(Builtin::lookup("STATE"), Some(Builtin::State));
+        assert_eq!(Builtin::lookup("PENDANT"), None);
     }
 }

@@ -34,15 +34,18 @@ mod recovery;
 mod rich;
 mod simple;
 mod stmt;
+mod vplus;
 
 pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
+pub use expr::MODIFIER_WORDS;
 pub(crate) use module::duplicate_programs;
 pub use module::{
     MAX_STRING_LENGTH, Parse, parse, parse_expression, parse_module, parse_statement_line,
 };
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
-pub use stmt::UNSUPPORTED_STATEMENTS;
+pub use stmt::{IGNORED_STATEMENTS, UNSUPPORTED_STATEMENTS};
+pub use vplus::VPLUS_STATEMENTS;
 
 /// Nearest-name suggestions, shared with the static checks (`crate::check`).
 pub use recovery::nearest;

@@ -261,6 +261,21 @@ pub fn val(s: &str) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
+/// A whole field read as a number (`12`, `-3.5`, `1e-3`), or `None` when any of it is not part
+/// of one (PROMPT's rule for real variables), or it is too large for a real (`1e999`).
+pub fn parse_number(field: &str) -> Option<f64> {
+    let field = field.trim();
+    let ok = !field.is_empty()
+        && field
+            .bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'))
+        && field.bytes().any(|b| b.is_ascii_digit());
+    if !ok {
+        return None;
+    }
+    field.parse::<f64>().ok().filter(|x| x.is_finite())
+}
+
 /// The leading number of `s` as `val` reads it (infinite when it overflows).
 fn leading_number(s: &str) -> f64 {
     let s = s.trim_start_matches([' ', '\t']);
