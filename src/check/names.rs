@@ -1,9 +1,7 @@
 //! Names: calls of undefined programs, argument counts, step labels. (A program defined twice
 //! is a syntax error, `rpl::syntax::duplicate_program`: such a module does not load.)
 
-use std::collections::HashMap;
-
-use super::{CheckDiagnostic, Context, walk_stmts};
+use super::{CheckDiagnostic, Context, HashMap, walk_stmts};
 use crate::ast::{ClauseLine, LabelRef, Name, Program, Span, StepLabel, Stmt, StmtKind};
 
 pub(super) fn check(context: &Context<'_>, out: &mut Vec<CheckDiagnostic>) {
@@ -59,7 +57,7 @@ pub(super) fn label_target(stmt: &Stmt) -> Option<LabelRef> {
 
 fn labels(program: &Program, out: &mut Vec<CheckDiagnostic>) {
     let labels = program_labels(program);
-    let mut first: HashMap<u32, Span> = HashMap::new();
+    let mut first: HashMap<u32, Span> = HashMap::default();
     for label in &labels {
         match first.get(&label.value) {
             Some(first) => out.push(CheckDiagnostic::DuplicateLabel {
