@@ -3,6 +3,7 @@
 //! See `ARCHITECTURE.md` for the map of the modules.
 
 pub mod ast;
+pub mod bounds;
 pub mod cell;
 pub mod check;
 pub mod cli;
@@ -10,6 +11,8 @@ pub mod diagnostic;
 pub mod dryrun;
 pub mod format;
 pub mod fsutil;
+#[doc(hidden)]
+pub mod fuzz_support;
 pub mod geometry;
 pub mod golden;
 pub mod interp;

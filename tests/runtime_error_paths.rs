@@ -101,6 +101,16 @@ const CASES: &[Case] = &[
         ],
     ),
     case("rpl::motion::wrong_joint_count", &["MOVE #PPOINT(0, 1)"]),
+    case("rpl::runtime::overflow", &["x = 10 ^ 400"]),
+    case("rpl::runtime::string_overflow", &["$s = $ENCODE(/X200)"]),
+    case(
+        "rpl::motion::too_long",
+        &[
+            "MOVE TRANS(500, 0, 400, 0, 180, 0)",
+            "SPEED 1E-4 MMPS",
+            "MOVES TRANS(500, 100, 400, 0, 180, 0)",
+        ],
+    ),
     case("rpl::runtime::task", &["ABORT 99"]),
     case(
         "rpl::runtime::robot_not_attached",
@@ -182,6 +192,10 @@ const NOT_FROM_A_PROGRAM: &[(&str, &str)] = &[
     (
         "rpl::motion::no_solver",
         "the interpreter always plans with the robot's IK",
+    ),
+    (
+        "rpl::motion::bad_robot",
+        "a loaded robot is within the file ranges; a model built in code beyond them: tests/bounds_motion.rs",
     ),
 ];
 

@@ -516,8 +516,7 @@ impl Shift {
                 self.span(span);
                 self.opt_span(definition);
             }
-            CheckDiagnostic::DuplicateProgram { span, first, .. }
-            | CheckDiagnostic::DuplicateLabel { span, first, .. } => {
+            CheckDiagnostic::DuplicateLabel { span, first, .. } => {
                 self.span(span);
                 self.span(first);
             }

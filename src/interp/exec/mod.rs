@@ -123,7 +123,22 @@ impl Engine {
             } => {
                 let (_, step) = self.frames.last().expect("frame").for_state[*slot];
                 let value = self.read_target(variable)?;
-                self.assign(variable, Value::Real(value + step))?;
+                let next = crate::interp::ops::binary(
+                    crate::interp::ops::BinaryOp::Add,
+                    &Value::Real(value),
+                    &Value::Real(step),
+                )
+                .map_err(|e| {
+                    // The loop's END adds the STEP: say so rather than name a `+` nobody wrote.
+                    let e = match e {
+                        ValueError::Overflow { .. } => ValueError::Overflow {
+                            operation: "FOR (the next value, at the loop's END)".to_string(),
+                        },
+                        other => other,
+                    };
+                    RuntimeError::new(e, instr.span)
+                })?;
+                self.assign(variable, next)?;
                 Ok(Flow::Jump(*test))
             }
             Op::Case {
@@ -498,11 +513,15 @@ impl Engine {
                 if let [target] = targets.as_slice()
                     && target.name().map(|n| n.sigil) == Some(crate::ast::Sigil::String)
                 {
-                    self.assign(target, Value::Str(answer))?;
+                    let value = Value::Str(answer)
+                        .checked("PROMPT")
+                        .map_err(|e| RuntimeError::new(e, stmt.span))?;
+                    self.assign(target, value)?;
                     return Ok(Flow::Next);
                 }
                 // V+: numbers separated by spaces and/or commas, one per variable in turn;
-                // missing ones are 0, extra ones are ignored, anything else is an error.
+                // missing ones are 0, extra ones are ignored, anything else (a number too
+                // large for a real included) is an error.
                 let mut fields = answer
                     .split([' ', '\t', ','])
                     .filter(|field| !field.is_empty());

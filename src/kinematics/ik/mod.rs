@@ -31,6 +31,7 @@
 mod anthro5;
 mod chain;
 mod numeric;
+pub(crate) use numeric::reach_bound;
 mod parallel;
 mod puma;
 mod puma_branch;
@@ -239,6 +240,7 @@ pub fn configuration(robot: &Robot, q: &[f64]) -> Option<ArmConfig> {
 /// Errors: out of reach / too close / orientation the arm cannot take; or, when solutions exist
 /// but none within the limits, [`IkError::JointLimit`] for the candidate closest to feasible.
 pub fn solve_all(robot: &Robot, target: &Pose) -> Result<Vec<IkSolution>, IkError> {
+    far_beyond_reach(robot, target)?;
     let chain = StdChain::from_robot(robot);
     let zeros = vec![0.0; robot.dof()];
     let candidates = match closed_form(&chain, target, None)? {
@@ -272,6 +274,7 @@ pub fn solve_near(
             got: seed.len(),
         });
     }
+    far_beyond_reach(robot, target)?;
     let chain = StdChain::from_robot(robot);
     let candidates = match closed_form(&chain, target, Some(seed))? {
         Some(c) => c,
@@ -478,7 +481,31 @@ pub fn solve_numeric(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<IkSol
             got: seed.len(),
         });
     }
+    far_beyond_reach(robot, target)?;
     numeric_near(robot, target, seed)
+}
+
+/// Above this coordinate (mm) a target is out of reach of any robot a file can describe
+/// (`robot::ranges`: 32 links of at most 100 m), and squaring it could overflow.
+const FAR_COORDINATE: f64 = 1e12;
+
+/// A target so far away (or not a number) that the solvers' distances would overflow: out of
+/// reach, by its distance (scaled, so that it is finite) beyond the reach bound.
+fn far_beyond_reach(robot: &Robot, target: &Pose) -> Result<(), IkError> {
+    let position = target.translation.vector;
+    let rotation_ok = target.rotation.coords.iter().all(|c| c.is_finite());
+    let largest = position.amax();
+    if largest <= FAR_COORDINATE && rotation_ok {
+        return Ok(());
+    }
+    let distance = if largest.is_finite() {
+        largest * (position / largest).norm()
+    } else {
+        f64::MAX
+    };
+    Err(IkError::OutOfReach {
+        excess_mm: (distance - reach_bound(robot)).max(0.0),
+    })
 }
 
 fn joint_distance(a: &[f64], b: &[f64]) -> f64 {
@@ -599,6 +626,11 @@ fn nearest_turn(v: f64, reference: f64, limits: [f64; 2]) -> f64 {
             best = Some(x);
         }
     }
+    // Shifting by turns and back rounds: a value inside a range whose bound is a hair from it
+    // (a limit of 4.9e-324) may land outside; the value itself is then the answer.
+    if best.is_none() && inside(v) {
+        return v;
+    }
     best.unwrap_or_else(|| {
         [nearest - 360.0, nearest, nearest + 360.0]
             .into_iter()
@@ -610,14 +642,39 @@ fn nearest_turn(v: f64, reference: f64, limits: [f64; 2]) -> f64 {
     })
 }
 
+/// A target certainly beyond the reach bound fails at once, with the error the restarts would
+/// end in (25 solves of a long chain for nothing, seconds for 32 joints). The margin keeps a
+/// target on the boundary, a stretched arm, for the solver.
+fn certainly_out_of_reach(robot: &Robot, target: &Pose) -> Result<(), IkError> {
+    let distance = (robot.base.inverse() * target).translation.vector.norm();
+    let bound = numeric::reach_bound(robot);
+    if distance > bound * (1.0 + 1e-9) + 1e-6 {
+        Err(IkError::OutOfReach {
+            excess_mm: distance - bound,
+        })
+    } else {
+        Ok(())
+    }
+}
+
 fn numeric_near(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<IkSolution, IkError> {
+    certainly_out_of_reach(robot, target)?;
     match numeric::solve_with_restarts(robot, target, seed, true) {
         Ok(outcome) => {
             let cand = Candidate {
                 joints: outcome.joints,
                 config: None,
             };
-            let (mut feasible, _) = within_limits(robot, &[cand], Some(seed));
+            // The solver keeps every joint within its limits; should the turn shifting of
+            // `within_limits` still refuse one, that is its limit error, never a panic.
+            let (mut feasible, violation) = within_limits(robot, &[cand], Some(seed));
+            if feasible.is_empty() {
+                return Err(violation.unwrap_or(IkError::NotConverged {
+                    iterations: 0,
+                    position_error_mm: f64::NAN,
+                    rotation_error_deg: f64::NAN,
+                }));
+            }
             Ok(feasible.remove(0))
         }
         Err(best) => Err(numeric_failure(robot, target, seed, &best)),
@@ -625,6 +682,7 @@ fn numeric_near(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<IkSolution
 }
 
 fn numeric_all(robot: &Robot, target: &Pose, seed: &[f64]) -> Result<Vec<IkSolution>, IkError> {
+    certainly_out_of_reach(robot, target)?;
     let (found, best) = numeric::solve_many(robot, target, seed);
     if found.is_empty() {
         return Err(numeric_failure(robot, target, seed, &best));

@@ -72,6 +72,15 @@ impl Controller {
             return ended;
         };
         servo.step();
+        if let Some(joint) = servo.measured().iter().position(|q| !q.is_finite()) {
+            // Nothing sensible follows from a non-number: fail the motion now, and hold the
+            // arm at the plan so that the state stays finite.
+            self.servo_fault
+                .get_or_insert(ServoError::Diverged { joint: joint + 1 });
+            servo.reset(&self.joints);
+            self.settling = None;
+            return true;
+        }
         // The motion's own FINE/COARSE and NULL/NONULL (taken when it started).
         let settle = match (&self.settling, &self.active) {
             (Some(settling), _) => SettleMode {
