@@ -77,7 +77,7 @@ fn two_modules_share_one_memory_of_programs_and_globals() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let summary = stdout(&out);
     assert!(
-        summary.contains("cell.main: cycle time 7.332 s, 12 motions"),
+        summary.contains("cell.main: cycle time 6.532 s, 12 motions"),
         "{summary}"
     );
     // The setup module's helpers, which only the main module calls, count as executed: the

@@ -589,6 +589,10 @@ fn effects(kind: &StmtKind) -> Effects<'_> {
             reads.extend(priority);
         }
         StmtKind::Ignore { signal } => reads.push(signal),
+        StmtKind::Tolerance {
+            tolerance: Some(tolerance),
+            ..
+        } => reads.push(tolerance),
         StmtKind::Lock { priority } => reads.push(priority),
         StmtKind::Call { args, .. } => {
             for arg in args.iter().flatten() {

@@ -137,7 +137,13 @@ impl Engine {
         request.accel_percent = settings.accel;
         request.decel_percent = settings.decel;
         request.config = settings.config;
-        state.pending = Some((request, self.controller.joints().to_vec()));
+        // A motion reached while the arm moves starts (blended or not) where that one ends.
+        let start = if self.controller.is_busy() {
+            self.controller.planned_joints()
+        } else {
+            self.controller.joints().to_vec()
+        };
+        state.pending = Some((request, start));
     }
 
     /// After the motion announced by [`Engine::dry_run_before_motion`] started.

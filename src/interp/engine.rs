@@ -116,6 +116,14 @@ pub(crate) enum Flow {
 pub(crate) enum Wait {
     /// The motion in progress (after an UNTIL fired, or BREAK-like statements).
     Motion,
+    /// A motion statement whose motion is queued to blend out of the one in progress
+    /// (continuous path): until the controller has started motion number `id`. `held`: the
+    /// statement's evaluated motion, started from rest if a stop drops the queued one.
+    Queued {
+        id: u64,
+        span: Span,
+        held: Box<crate::interp::exec::HeldMotion>,
+    },
     /// A guarded motion: stop when `condition` holds.
     Guard { condition: crate::ast::Expr },
     /// DELAY: until the controller has run `until_tick` control periods. An end time rather
@@ -212,6 +220,10 @@ pub struct Engine {
     pub(crate) immediate_base: Option<usize>,
     /// TYPE text after a `/N`, waiting for the rest of its line.
     pub(crate) type_pending: String,
+    /// A motion statement reached while the arm moved whose blend could not be planned: its
+    /// place (call depth, program counter) and evaluated motion, started when the arm stops
+    /// (so that its operands are evaluated once).
+    pub(crate) held_motion: Option<crate::interp::exec::HeldMotion>,
     /// Dry-run mode (`interp::dry_run`): `None` in a normal run.
     pub(crate) dry_run: Option<Box<crate::interp::dry_run::DryRunState>>,
     /// The system timers (TIMER), shared by every task.
@@ -283,6 +295,7 @@ impl Engine {
             failed_frames: Vec::new(),
             immediate_base: None,
             type_pending: String::new(),
+            held_motion: None,
             dry_run: None,
             timers: Default::default(),
             task_errors: [TaskError::default(); TASK_COUNT],
@@ -472,6 +485,9 @@ impl Engine {
         let settings = self.controller.settings_mut();
         settings.speed_always = crate::trajectory::SpeedSetting::default();
         settings.speed_once = None;
+        // And `FINE 100 ALWAYS`, `CPON ALWAYS`, `NULL ALWAYS` (V+).
+        settings.reset_motion_modes();
+        self.held_motion = None;
         self.controller.write_sample(0);
         Ok(())
     }
@@ -621,7 +637,8 @@ impl Engine {
         let result = match self.wait.take() {
             Some(wait) => self.continue_wait(wait, instr, &program, self.scheduler.after_tick),
             None => {
-                if self.needs_idle_arm(instr) && self.controller.is_busy() {
+                if self.needs_idle_arm(instr) && self.controller.is_busy() && !self.may_blend(instr)
+                {
                     // One period of the motion the statement waits for; a collision in it is
                     // taken below, at once, not when the motion has ended.
                     self.tick(instr.line);
@@ -643,6 +660,12 @@ impl Engine {
             };
             return self.flush_type_pending(outcome, host);
         }
+        // A queued motion that had to start from rest (after BRAKE) and could not be planned
+        // there fails the program at its statement.
+        let result = match self.controller.take_queued_failure() {
+            Some((_, err)) => Err(RuntimeError::new(err, self.motion_span)),
+            None => result,
+        };
         let result = match self.controller.take_collision() {
             Some(hit) => self.collision_found(hit, result),
             None => result,
@@ -699,8 +722,10 @@ impl Engine {
             .map_or(Span::at(0), |i| i.span)
     }
 
-    /// Instructions that wait for the motion in progress (and the jaws) before acting: only in
-    /// the task the robot is attached to.
+    /// Instructions that wait for the motion in progress (and the jaws) before acting, only in
+    /// the task the robot is attached to: the V+ statements that break continuous path, and a
+    /// motion that cannot blend. WAIT does not (V+: its condition is tested while the arm
+    /// moves; the arm stops if the next motion does not come in time).
     fn needs_idle_arm(&self, instr: &Instr) -> bool {
         if !self.owns_robot() {
             return false;
@@ -712,8 +737,11 @@ impl Engine {
                     StmtKind::Motion { .. }
                         | StmtKind::Break
                         | StmtKind::Delay { .. }
-                        | StmtKind::Wait { condition: Some(_) }
                         | StmtKind::Grasp { .. }
+                        | StmtKind::MotionMode {
+                            mode: crate::ast::MotionMode::CpOff,
+                            ..
+                        }
                         | StmtKind::Tool { .. }
                         | StmtKind::Base { .. }
                         | StmtKind::Stop
@@ -724,6 +752,8 @@ impl Engine {
                     StmtKind::Gripper { op, .. } if matches!(op,
                         crate::ast::GripperOp::OpenI | crate::ast::GripperOp::CloseI | crate::ast::GripperOp::RelaxI)
                 ) || (matches!(stmt.kind, StmtKind::Return) && self.frames.len() == 1)
+                    || matches!(&stmt.kind, StmtKind::System(crate::ast::SystemStmt::Detach { lun })
+                        if detaches_the_robot(lun.as_ref()))
             }
             Op::End => self.frames.len() == 1,
             _ => false,
@@ -920,6 +950,18 @@ impl Engine {
             self.wait = None;
             return StepOutcome::Error(Box::new(err));
         }
+        if self.error_trap.is_some() && self.frames.len() >= self.options.max_call_depth {
+            // A trap that fails again (and re-arms itself) nests one frame per failure: the
+            // CALL depth limit ends it, as it ends any runaway recursion.
+            self.error_trap = None;
+            let depth = RuntimeError::new(
+                RuntimeErrorKind::RecursionDepth {
+                    limit: self.options.max_call_depth,
+                },
+                err.span,
+            );
+            return StepOutcome::Error(Box::new(self.fail(depth)));
+        }
         if let Some(trap) = self.error_trap.take()
             && let Some(program) = self.programs.get(&trap).cloned()
         {
@@ -983,5 +1025,16 @@ impl Engine {
     /// The current tool pose (`HERE`).
     pub fn here(&self) -> Pose {
         self.controller.here()
+    }
+}
+
+/// `DETACH` with no logical unit or unit 0 (the robot): V+ waits for the motion to stop first.
+/// A unit given by an expression is taken to be the robot's (it is evaluated only when the
+/// statement runs).
+fn detaches_the_robot(lun: Option<&crate::ast::Expr>) -> bool {
+    match lun.map(|e| &e.kind) {
+        None => true,
+        Some(crate::ast::ExprKind::Number(n)) => *n == 0.0,
+        Some(_) => true,
     }
 }

@@ -107,7 +107,12 @@ pub fn binary(op: BinaryOp, left: &Value, right: &Value) -> Result<Value, ValueE
     let sym = op.symbol();
     match op {
         BinaryOp::Add => match (left, right) {
-            (Value::Str(a), Value::Str(b)) => Ok(Value::Str(format!("{a}{b}"))),
+            (Value::Str(a), Value::Str(b)) => {
+                // Counted before the text is made: doubling a string in a loop stops at 128.
+                let length = a.chars().count() + b.chars().count();
+                crate::interp::value::check_string_length(sym, length)?;
+                Ok(Value::Str(format!("{a}{b}")))
+            }
             (Value::Str(_), other) => Err(ValueError::type_mismatch(
                 sym,
                 1,
@@ -173,7 +178,7 @@ pub fn binary(op: BinaryOp, left: &Value, right: &Value) -> Result<Value, ValueE
         BinaryOp::Compose => {
             let a = left.as_trans(sym, 0)?;
             let b = right.as_trans(sym, 1)?;
-            Ok(Value::Trans(a * b))
+            Value::Trans(a * b).checked(sym)
         }
     }
 }
@@ -212,17 +217,25 @@ fn arithmetic(
     finite(sym, f(a, b))
 }
 
-/// Overflow to infinity is reported, so no infinity or NaN ever becomes a value.
+/// Overflow to infinity is reported, so no infinity or NaN ever becomes a value: an infinite
+/// result is `rpl::runtime::overflow`, as a function's or a composition's is (V+ has the one
+/// *Arithmetic overflow* for all of them). Operands are finite, as every value is, so a NaN
+/// cannot arise from `+ - * / ^` (the infinity minus infinity that gives one cannot be
+/// written); should one, it is a bad operand rather than a value.
 fn finite(sym: &str, x: f64) -> Result<Value, ValueError> {
     if x.is_finite() {
         Ok(Value::Real(x))
-    } else {
+    } else if x.is_nan() {
         Err(ValueError::bad_argument(
             sym,
             1,
-            "the result overflows",
+            "the result is not a number",
             "keep results below about 1.8e308",
         ))
+    } else {
+        Err(ValueError::Overflow {
+            operation: sym.to_string(),
+        })
     }
 }
 

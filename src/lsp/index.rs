@@ -531,6 +531,7 @@ impl Walker<'_> {
             | StmtKind::Break
             | StmtKind::LoopJump { .. }
             | StmtKind::Config(_)
+            | StmtKind::MotionMode { .. }
             | StmtKind::Return
             | StmtKind::Pause
             | StmtKind::Halt

@@ -343,6 +343,7 @@ impl Shift {
             StmtKind::Empty
             | StmtKind::Break
             | StmtKind::Config(_)
+            | StmtKind::MotionMode { .. }
             | StmtKind::Return
             | StmtKind::Pause
             | StmtKind::Halt
@@ -515,8 +516,7 @@ impl Shift {
                 self.span(span);
                 self.opt_span(definition);
             }
-            CheckDiagnostic::DuplicateProgram { span, first, .. }
-            | CheckDiagnostic::DuplicateLabel { span, first, .. } => {
+            CheckDiagnostic::DuplicateLabel { span, first, .. } => {
                 self.span(span);
                 self.span(first);
             }

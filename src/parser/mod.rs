@@ -30,6 +30,7 @@ mod expr;
 mod format_spec;
 mod io_stmt;
 mod line;
+mod modes;
 mod module;
 mod recovery;
 mod rich;
@@ -41,7 +42,11 @@ pub use builtins::{Builtin, UNSUPPORTED_FUNCTIONS};
 pub use error::{Code, Level, SyntaxError, WithSource};
 pub use expr::MODIFIER_WORDS;
 pub use io_stmt::IO_STATEMENTS;
-pub use module::{Parse, parse, parse_expression, parse_module, parse_statement_line};
+pub use modes::MODE_STATEMENTS;
+pub(crate) use module::duplicate_programs;
+pub use module::{
+    MAX_STRING_LENGTH, Parse, parse, parse_expression, parse_module, parse_statement_line,
+};
 pub use recovery::{MAX_BLOCK_DEPTH, MAX_EXPRESSION_DEPTH, MAX_LINE_OPERATORS, edit_distance};
 pub use stmt::{IGNORED_STATEMENTS, UNSUPPORTED_STATEMENTS};
 pub use vplus::VPLUS_STATEMENTS;

@@ -17,10 +17,6 @@ use crate::lexer::{Kw, Token, Word};
 
 /// V+ statements a pasted program may contain that RPL recognises but does not execute.
 pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
-    "CPON",
-    "CPOFF",
-    "NONULL",
-    "NULL",
     "MOVET",
     "MOVEST",
     "ALIGN",
@@ -42,9 +38,7 @@ pub const UNSUPPORTED_STATEMENTS: &[&str] = &[
 /// The statements of [`UNSUPPORTED_STATEMENTS`] that change nothing in the simulation: running
 /// one does nothing (the loader has warned). Every other unsupported statement stops the run
 /// with `rpl::runtime::unsupported`, because the program depends on its effect.
-pub const IGNORED_STATEMENTS: &[&str] = &[
-    "CPON", "CPOFF", "NONULL", "NULL", "SINGLE", "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG",
-];
+pub const IGNORED_STATEMENTS: &[&str] = &["SINGLE", "MULTIPLE", "ACCURACY", "KEYMODE", "RUNSIG"];
 
 /// What a line holds, before blocks are assembled.
 #[derive(Debug, Clone, PartialEq)]
@@ -227,7 +221,7 @@ pub(super) struct Builder<'a, 't, 'src> {
     pub(super) head: Span,
     /// `ACCEL (profile)`: the profile operand, read before the other operands.
     pub(super) accel_profile: Option<Expr>,
-    /// The module's text (for statements kept as written).
+    /// The module's text (for operands read as written, such as WRITE's `/N`).
     pub(super) source: &'src str,
 }
 
@@ -324,9 +318,11 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             }
             _ => {}
         }
-        if keyword == Kw::Null {
+        if keyword == Kw::Null
+            && let Some(kind) = self.mode_statement("NULL", rest)
+        {
             // V+'s NULL instruction (wait for servo nulling), not the NULL transformation.
-            return self.unsupported_statement("NULL", rest);
+            return kind;
         }
         if !keyword.starts_statement() {
             self.errors.push(
@@ -384,15 +380,6 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             keyword: Name::new(word, self.head),
             text,
         })
-    }
-
-    /// [`Builder::unsupported`] for a keyword token: the rest of the line kept as written.
-    fn unsupported_statement(&mut self, word: &str, rest: &[(Token<'src>, Span)]) -> LineKind {
-        let text = match (rest.first(), rest.last()) {
-            (Some((_, first)), Some((_, last))) => first.to(*last).text(self.source).to_string(),
-            _ => String::new(),
-        };
-        self.unsupported(word, text)
     }
 
     /// V+'s `ACCEL (profile) accel, decel`: a parenthesis right after ACCEL whose closing `)`
@@ -577,6 +564,9 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
         );
         if !looks_assigned && super::io_stmt::IO_STATEMENTS.contains(&upper.as_str()) {
             return self.io_statement(&upper, &tokens[1..]);
+        }
+        if !looks_assigned && let Some(kind) = self.mode_statement(&upper, &tokens[1..]) {
+            return kind;
         }
         if !looks_assigned && super::vplus::VPLUS_STATEMENTS.contains(&upper.as_str()) {
             return self.vplus_statement(&upper, &tokens[1..]);

@@ -20,6 +20,7 @@ use crate::geometry::Pose;
 mod builtin;
 mod error;
 mod file;
+pub mod ranges;
 
 pub use builtin::{
     DEFAULT_ROBOT, builtin_names, builtin_robot, builtin_source, load_robot, robot_file,
@@ -29,6 +30,7 @@ pub use file::{
     DEFAULT_MAX_TOOL_SPEED, DEFAULT_PRISMATIC_MAX_ACCELERATION, DEFAULT_PRISMATIC_MAX_VELOCITY,
     DEFAULT_REVOLUTE_MAX_ACCELERATION, DEFAULT_REVOLUTE_MAX_VELOCITY, default_ready, parse_robot,
 };
+pub use ranges::MAX_JOINTS;
 
 /// Which Denavit–Hartenberg convention the rows of a robot use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -191,5 +193,94 @@ impl Robot {
     /// Number of joints (degrees of freedom).
     pub fn dof(&self) -> usize {
         self.joints.len()
+    }
+
+    /// Whether every number of the model lies within the robot-file ranges
+    /// ([`ranges`]; the base and tool frames within ±10¹² mm, since the planner's model has
+    /// the program's BASE and TOOL in them), as every robot a file gives does; the first one
+    /// outside, as a reason.
+    pub fn check_numbers(&self) -> Result<(), String> {
+        self.check_ranges(|range| range)
+    }
+
+    /// Whether the planner can plan for the model without overflowing: every number within
+    /// the robot-file ranges widened a millionfold ([`ranges::widened`]; the base and tool
+    /// frames within ±10¹² mm), the first one outside as a reason. Wider than a file's ranges
+    /// because models built in code go beyond them on purpose: the dry run plans a path again
+    /// with the joints' speed limits multiplied by 10⁶ to see what they cost.
+    pub fn check_plannable(&self) -> Result<(), String> {
+        self.check_ranges(ranges::widened)
+    }
+
+    fn check_ranges(
+        &self,
+        adjust: impl Fn(crate::bounds::Range) -> crate::bounds::Range,
+    ) -> Result<(), String> {
+        use crate::bounds::Range;
+        let within = |what: String, n: f64, range: Range| {
+            if range.contains(n) {
+                Ok(())
+            } else {
+                Err(format!("{what} {}", range.refusal(n)))
+            }
+        };
+        let check = |what: String, n: f64, range: Range| within(what, n, adjust(range));
+        if self.joints.is_empty() || self.joints.len() > MAX_JOINTS {
+            return Err(format!(
+                "{} joints (a robot has 1 to {MAX_JOINTS})",
+                self.joints.len()
+            ));
+        }
+        for (i, joint) in self.joints.iter().enumerate() {
+            let name = |key: &str| format!("joint {}'s {key}", i + 1);
+            check(name("a"), joint.a, ranges::LENGTH)?;
+            check(name("d"), joint.d, ranges::LENGTH)?;
+            check(name("alpha"), joint.alpha, ranges::ANGLE)?;
+            check(name("theta"), joint.theta, ranges::ANGLE)?;
+            for key in ["limits", "max_velocity", "max_acceleration"] {
+                let range = ranges::for_joint(key, joint.kind).unwrap_or(ranges::LENGTH);
+                let values: &[f64] = match key {
+                    "limits" => &joint.limits,
+                    "max_velocity" => std::slice::from_ref(&joint.max_velocity),
+                    _ => std::slice::from_ref(&joint.max_acceleration),
+                };
+                for &n in values {
+                    check(name(key), n, range)?;
+                }
+            }
+            if joint.limits[0] > joint.limits[1] {
+                return Err(format!("{} are reversed", name("limits")));
+            }
+        }
+        // The planner's robot has the program's BASE and TOOL composed into these frames, so
+        // they are held to a wider bound than a file's: far enough for any cell, near enough
+        // that squares of coordinates stay finite.
+        let frame_range = Range::new(-1e12, 1e12, "mm");
+        for (what, frame) in [
+            ("the base (the robot file's [base] with BASE)", &self.base),
+            ("the tool (the robot file's [tool] with TOOL)", &self.tool),
+        ] {
+            for &n in frame.translation.vector.iter() {
+                within(format!("{what} at"), n, frame_range)?;
+            }
+            if !frame.rotation.coords.iter().all(|c| c.is_finite()) {
+                return Err(format!("{what}'s rotation is not a number"));
+            }
+        }
+        check(
+            "max_tool_speed".to_string(),
+            self.max_tool_speed,
+            ranges::TOOL_SPEED,
+        )?;
+        if self.ready.len() != self.joints.len()
+            || !self
+                .ready
+                .iter()
+                .zip(&self.joints)
+                .all(|(q, j)| j.within_limits(*q))
+        {
+            return Err("the READY pose is not within the joint limits".to_string());
+        }
+        Ok(())
     }
 }

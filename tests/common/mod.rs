@@ -209,6 +209,9 @@ fn kind(k: &StmtKind) -> String {
                 .unwrap_or_default(),
             if *always { " ALWAYS" } else { "" }
         ),
+        S::MotionMode { mode, always } => {
+            format!("({}{})", mode.word(), if *always { " ALWAYS" } else { "" })
+        }
         S::Gripper { op, width } => match width {
             Some(width) => format!("({} {})", format!("{op:?}").to_uppercase(), expr(width)),
             None => format!("({op:?})").to_uppercase(),

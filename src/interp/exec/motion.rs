@@ -1,8 +1,9 @@
 //! Motion, motion settings and gripper statements: values to motion requests for the
 //! controller (spec sections 3 and 4).
 
-use crate::ast::{Config, Expr, GripperOp, Modifier, Motion, Stmt, StmtKind};
+use crate::ast::{Config, Expr, GripperOp, Modifier, Motion, MotionMode, Stmt, StmtKind};
 use crate::geometry::{Pose, rot_z};
+use crate::interp::compile::{Instr, Op};
 use crate::interp::engine::{Engine, Flow, Wait};
 use crate::interp::runtime_error::{RuntimeError, RuntimeErrorKind};
 use crate::interp::value::Value;
@@ -12,6 +13,15 @@ use crate::trajectory::{
     MotionKind, SpeedSetting, approach_pose, depart_pose, draw_pose, tool_draw_pose,
 };
 
+/// See [`Engine::held_motion`].
+#[derive(Debug, Clone)]
+pub(crate) struct HeldMotion {
+    pub at: (usize, usize),
+    pub kind: MotionKind,
+    pub speed: Option<SpeedSetting>,
+    pub blame: crate::ast::Span,
+}
+
 /// A location operand: a transformation, or a precision point (joint values).
 enum Location {
     Pose(Pose),
@@ -19,6 +29,29 @@ enum Location {
 }
 
 impl Engine {
+    /// Whether the motion statement `instr`, reached while the arm moves, is to be planned
+    /// as a continuous-path blend out of the motion in progress (once: a blend that could not
+    /// be planned leaves the statement waiting for the arm to stop). A guarded motion never
+    /// blends (the program waits in it).
+    pub(crate) fn may_blend(&self, instr: &Instr) -> bool {
+        let Op::Stmt(stmt) = &instr.op else {
+            return false;
+        };
+        let StmtKind::Motion { until: None, .. } = &stmt.kind else {
+            return false;
+        };
+        let held_here = self
+            .held_motion
+            .as_ref()
+            .is_some_and(|held| held.at == self.position());
+        !held_here && self.controller.can_queue()
+    }
+
+    /// The current statement's place: call depth and program counter.
+    pub(crate) fn position(&self) -> (usize, usize) {
+        (self.frames.len(), self.frames.last().map_or(0, |f| f.pc))
+    }
+
     fn location(&mut self, expr: &Expr) -> Result<Location, RuntimeError> {
         match self.eval(expr)? {
             Value::Trans(pose) => Ok(Location::Pose(pose)),
@@ -61,7 +94,80 @@ impl Engine {
     ) -> Result<Flow, RuntimeError> {
         self.require_robot(true, stmt.span)?;
         self.check_robot_ready(stmt.span)?;
-        let here = self.controller.here();
+        let at = self.position();
+        let (kind, blame, speed) = match self.held_motion.take() {
+            Some(held) if held.at == at => (held.kind, held.blame, held.speed),
+            _ => self.motion_kind(motion, stmt)?,
+        };
+        // The dry run keeps the request to put the arm at its target if it is refused.
+        let refused = self.is_dry_run().then(|| kind.clone());
+        if refused.is_some() {
+            self.dry_run_before_motion(&kind, speed);
+        }
+        if self.controller.is_busy() {
+            // Reached while the arm moves (see `Engine::may_blend`): planned to blend out of
+            // the motion in progress, the statement waits until it starts. When it cannot
+            // blend, it waits for the arm to stop and starts then, as without CP (a motion
+            // the planner refuses is refused then, with the arm at rest).
+            if until.is_none()
+                && let Some(id) = self.controller.queue_motion(kind.clone(), line, speed)
+            {
+                return Ok(Flow::Wait(Wait::Queued {
+                    id,
+                    span: stmt.span,
+                    held: Box::new(HeldMotion {
+                        at,
+                        kind,
+                        speed,
+                        blame,
+                    }),
+                }));
+            }
+            self.held_motion = Some(HeldMotion {
+                at,
+                kind,
+                speed,
+                blame,
+            });
+            return Ok(Flow::Stay);
+        }
+        let started = match speed {
+            Some(speed) => self.controller.start_motion_at(kind, line, speed),
+            None => self.controller.start_motion(kind, line),
+        };
+        if let Err(error) = started {
+            if refused.is_some() {
+                self.motion_span = stmt.span;
+            }
+            return self.motion_refused(refused, error, blame, line);
+        }
+        if refused.is_some() {
+            self.dry_run_started(stmt.span, line);
+        }
+        // A collision during this motion is reported at its statement.
+        self.motion_span = stmt.span;
+        match until {
+            Some(condition) => {
+                // The program waits in a guarded motion: nothing blends out of it.
+                self.controller.end_at_rest();
+                self.triggered = false;
+                Ok(Flow::Wait(Wait::Guard {
+                    condition: condition.clone(),
+                }))
+            }
+            None => Ok(Flow::Next),
+        }
+    }
+
+    /// What a motion statement asks for: the motion, the operand its errors point at, and
+    /// DRIVE's own speed. Relative motions (DEPART, DRAW, TDRAW, DRIVE) are relative to where
+    /// the motion in progress ends, the arm's pose when it is at rest.
+    fn motion_kind(
+        &mut self,
+        motion: &Motion,
+        stmt: &Stmt,
+    ) -> Result<(MotionKind, crate::ast::Span, Option<SpeedSetting>), RuntimeError> {
+        let here = self.controller.planned_pose();
         let mut speed = None;
         let (kind, blame) = match motion {
             Motion::Move { target } => match self.location(target)? {
@@ -137,7 +243,7 @@ impl Engine {
                     percent,
                     mmps: None,
                 });
-                let mut q = self.controller.joints().to_vec();
+                let mut q = self.controller.planned_joints();
                 q[(j - 1) as usize] += delta;
                 (MotionKind::Joint { target: q }, change.span)
             }
@@ -148,35 +254,7 @@ impl Engine {
                 stmt.span,
             ),
         };
-        // The dry run keeps the request to put the arm at its target if it is refused.
-        let refused = self.is_dry_run().then(|| kind.clone());
-        if refused.is_some() {
-            self.dry_run_before_motion(&kind, speed);
-        }
-        let started = match speed {
-            Some(speed) => self.controller.start_motion_at(kind, line, speed),
-            None => self.controller.start_motion(kind, line),
-        };
-        if let Err(error) = started {
-            if refused.is_some() {
-                self.motion_span = stmt.span;
-            }
-            return self.motion_refused(refused, error, blame, line);
-        }
-        if refused.is_some() {
-            self.dry_run_started(stmt.span, line);
-        }
-        // A collision during this motion is reported at its statement.
-        self.motion_span = stmt.span;
-        match until {
-            Some(condition) => {
-                self.triggered = false;
-                Ok(Flow::Wait(Wait::Guard {
-                    condition: condition.clone(),
-                }))
-            }
-            None => Ok(Flow::Next),
-        }
+        Ok((kind, blame, speed))
     }
 
     /// V+: a motion, and OPENI, CLOSEI, RELAXI and GRASP, need the robot attached to the task
@@ -266,14 +344,30 @@ impl Engine {
                     Some(e) => Some(self.whole(e, "ACCEL profile")?),
                     None => None,
                 };
-                let a = match accel {
-                    Some(e) => Some(self.eval_real(e, "ACCEL")?),
-                    None => None,
+                // Zero or less would never move: refused, as SPEED refuses it (V+ takes the
+                // nearest extreme of 1..100 %, which turns a mistaken 0 or -5 into 1 %).
+                let mut percent = |operand: &Option<Expr>| -> Result<Option<f64>, RuntimeError> {
+                    let Some(e) = operand else {
+                        return Ok(None);
+                    };
+                    let value = self.eval_real(e, "ACCEL")?;
+                    if value > 0.0 && value.is_finite() {
+                        Ok(Some(value))
+                    } else {
+                        Err(RuntimeError::new(
+                            RuntimeErrorKind::BadOperand {
+                                what: format!(
+                                    "ACCEL {} is not a positive percentage",
+                                    crate::bounds::readable(value)
+                                ),
+                                help: "ACCEL takes positive percentages of the maximum acceleration and deceleration (values below 1 count as 1, above 100 as 100)".into(),
+                            },
+                            e.span,
+                        ))
+                    }
                 };
-                let d = match decel {
-                    Some(e) => Some(self.eval_real(e, "ACCEL")?),
-                    None => None,
-                };
+                let a = percent(accel)?;
+                let d = percent(decel)?;
                 let settings = self.controller.settings_mut();
                 // V+ profiles are 0..8; one that is not defined is profile 0.
                 if let Some(profile) = profile {
@@ -283,7 +377,7 @@ impl Engine {
                         0
                     };
                 }
-                // V+ clamps out-of-range percentages; zero or less would never move.
+                // V+ takes the nearest extreme of an out-of-range percentage.
                 if let Some(a) = a {
                     settings.accel = a.clamp(1.0, 100.0);
                 }
@@ -329,7 +423,58 @@ impl Engine {
                 };
                 self.controller.set_base(base);
             }
-            StmtKind::Tolerance { fine, .. } => self.controller.settings_mut().fine = *fine,
+            StmtKind::Tolerance {
+                fine,
+                always,
+                tolerance,
+            } => {
+                let percent = match tolerance {
+                    Some(expr) => {
+                        let percent =
+                            self.eval_real(expr, if *fine { "FINE" } else { "COARSE" })?;
+                        if !(percent > 0.0 && percent.is_finite()) {
+                            return Err(RuntimeError::new(
+                                RuntimeErrorKind::BadOperand {
+                                    what: format!("tolerance {percent} % is not positive"),
+                                    help: "FINE and COARSE take a percentage of the standard tolerance, more than 0".into(),
+                                },
+                                expr.span,
+                            ));
+                        }
+                        Some(percent)
+                    }
+                    None => None,
+                };
+                let settings = self.controller.settings_mut();
+                // V+: the percentage becomes the default of later FINE (or COARSE) statements,
+                // ALWAYS or not.
+                match (fine, percent) {
+                    (true, Some(p)) => settings.fine_percent = p,
+                    (false, Some(p)) => settings.coarse_percent = p,
+                    _ => {}
+                }
+                if *always {
+                    settings.fine = *fine;
+                    settings.fine_once = None;
+                } else {
+                    settings.fine_once = Some(*fine);
+                }
+            }
+            StmtKind::MotionMode { mode, always } => {
+                let settings = self.controller.settings_mut();
+                let (slot, once, on) = match mode {
+                    MotionMode::CpOn => (&mut settings.cp, &mut settings.cp_once, true),
+                    MotionMode::CpOff => (&mut settings.cp, &mut settings.cp_once, false),
+                    MotionMode::Null => (&mut settings.null, &mut settings.null_once, true),
+                    MotionMode::NoNull => (&mut settings.null, &mut settings.null_once, false),
+                };
+                if *always {
+                    *slot = on;
+                    *once = None;
+                } else {
+                    *once = Some(on);
+                }
+            }
             StmtKind::Gripper { op, width } => {
                 let width = match width {
                     Some(e) => Some(self.eval_real(e, "gripper width")?),

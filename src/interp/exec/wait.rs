@@ -30,6 +30,24 @@ impl Engine {
                 self.tick(line);
                 Ok(Flow::Wait(Wait::Motion))
             }
+            Wait::Queued { id, span, held } => {
+                // Started: the statement is done and the program goes on (at the start of the
+                // blend).
+                if self.controller.motions() >= id {
+                    // A collision from now on is this motion's.
+                    self.motion_span = span;
+                    self.dry_run_started(span, line);
+                    return Ok(Flow::Next);
+                }
+                if self.controller.queued_motion() != Some(id) {
+                    // A stop dropped it (PANIC; REACTI and errors drop the wait too): the
+                    // statement starts its motion from rest when the arm has stopped.
+                    self.held_motion = Some(*held);
+                    return Ok(Flow::Stay);
+                }
+                self.tick(line);
+                Ok(Flow::Wait(Wait::Queued { id, span, held }))
+            }
             Wait::Guard { condition } => {
                 if after_tick && let Some(flow) = self.guard_check(&condition, line)? {
                     return Ok(flow);

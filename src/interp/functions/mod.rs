@@ -107,6 +107,7 @@ pub const FUNCTIONS: &[FunctionInfo] = &[
     info("TIMER", Machine, 1, Some(1), Real),
     info("SPEED", Machine, 1, Some(1), Real),
     info("DEFINED", Special, 1, Some(1), Real),
+    info("SWITCH", Special, 1, Some(1), Real),
     info("HAND", Machine, 0, Some(0), Real),
     info("HELD", Machine, 0, Some(0), Real),
     info("FORCE", Machine, 0, Some(0), Real),
@@ -185,7 +186,7 @@ pub fn call_pure(
         })?;
     check_arity(function, args.len())?;
     let n = function.name;
-    match n {
+    let value = match n {
         "SIN" | "COS" | "TAN" | "ASIN" | "ACOS" | "ATAN2" | "SQRT" | "ABS" | "INT" | "MIN"
         | "MAX" | "MOD" | "PI" | "RANDOM" => math::call(n, args, rng),
         "$ENCODE" | "$CHR" | "LEN" | "$MID" | "VAL" | "ASC" => string::call(n, args),
@@ -206,5 +207,7 @@ pub fn call_pure(
             Ok(Value::Str(text.to_string()))
         }
         _ => location::call(n, args),
-    }
+    }?;
+    // No function result is a NaN, an infinity or an overlong string.
+    value.checked(n)
 }
