@@ -116,7 +116,13 @@ fn no_debug_formatting_in_user_facing_code() {
                 continue;
             }
             let name = path.file_name().unwrap().to_string_lossy().into_owned();
-            if !name.ends_with(".rs") || name.ends_with("_tests.rs") || name == "test_support.rs" {
+            // `fuzz_support.rs` is the fuzzers' assertions (no user sees its messages), many
+            // spread over several lines, where this line-by-line scan cannot see the assert.
+            if !name.ends_with(".rs")
+                || name.ends_with("_tests.rs")
+                || name == "test_support.rs"
+                || name == "fuzz_support.rs"
+            {
                 continue;
             }
             let source = fs::read_to_string(&path).unwrap();
