@@ -425,16 +425,34 @@ pub fn run_tests(paths: &[PathBuf], options: &RunOptions) -> Result<Summary, Gol
             .map(|(_, case)| case)
             .collect();
     }
-    // One test per task: rayon's indexed collect keeps the discovery order, whichever thread
-    // finishes first. Each test's engine lives and dies on the thread that runs it.
+    // One test per task, the longest first (a golden trace's size is its run's length): with
+    // the long ones started early, no core is left alone with the tower while the others
+    // idle. The report keeps the discovery order, whichever thread finishes first. Each
+    // test's engine lives and dies on the thread that runs it.
+    let mut longest_first: Vec<(u64, usize)> = cases
+        .iter()
+        .enumerate()
+        .map(|(i, case)| {
+            let size = std::fs::metadata(&case.golden_trace).map_or(0, |m| m.len());
+            (size, i)
+        })
+        .collect();
+    longest_first.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
     let run_all = || -> Vec<TestResult> {
-        cases
+        let mut ran: Vec<(usize, TestResult)> = longest_first
             .par_iter()
-            .map(|case| TestResult {
-                outcome: run_test_with(case, options),
-                case: case.clone(),
+            .with_max_len(1)
+            .map(|&(_, i)| {
+                let case = &cases[i];
+                let result = TestResult {
+                    outcome: run_test_with(case, options),
+                    case: case.clone(),
+                };
+                (i, result)
             })
-            .collect()
+            .collect();
+        ran.sort_by_key(|(i, _)| *i);
+        ran.into_iter().map(|(_, result)| result).collect()
     };
     let pool = options.jobs.map(|jobs| {
         rayon::ThreadPoolBuilder::new()
