@@ -258,28 +258,7 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
             let Some(operands) = output else {
                 return Vec::new();
             };
-            if let Some((_, span)) = operands.modifiers.first() {
-                self.errors.push(
-                    SyntaxError::new(
-                        Code::InvalidModifier,
-                        format!("`{word}` takes no modifier"),
-                        *span,
-                        "not allowed here",
-                    )
-                    .with_help(format!("usage: {usage}")),
-                );
-            }
-            if let Some((span, _)) = &operands.until {
-                self.errors.push(
-                    SyntaxError::new(
-                        Code::UntilNotAllowed,
-                        format!("`UNTIL` cannot guard `{word}`"),
-                        *span,
-                        "only a motion statement can end in UNTIL",
-                    )
-                    .with_help(format!("usage: {usage}")),
-                );
-            }
+            self.refuse_modifiers_and_until(&operands, word, usage);
             operands.args
         };
         let count = args.len();

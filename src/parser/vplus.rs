@@ -163,27 +163,14 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
         LineKind::Simple(kind)
     }
 
-    /// The generic operand list of a V+ statement, with its count checked.
-    fn operand_list(
+    /// A V+ or I/O statement's operands carry no modifier (`ALWAYS`, `MMPS`) and no `UNTIL`:
+    /// each one found is an error with the statement's usage.
+    pub(super) fn refuse_modifiers_and_until(
         &mut self,
+        operands: &super::line::Operands,
         word: &str,
-        rest: Tokens<'t, 'src>,
-        min: usize,
-        max: usize,
         usage: &str,
-    ) -> Vec<Option<Expr>> {
-        if rest.is_empty() {
-            if min > 0 {
-                self.count_error(word, 0, min, max, usage);
-            }
-            return Vec::new();
-        }
-        let (output, errors) =
-            run_line!(self.parsers, operands, rest, self.end_of_line, self.errors);
-        self.report_rich(errors);
-        let Some(operands) = output else {
-            return Vec::new();
-        };
+    ) {
         if let Some((_, span)) = operands.modifiers.first() {
             self.errors.push(
                 SyntaxError::new(
@@ -206,6 +193,30 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 .with_help(format!("usage: {usage}")),
             );
         }
+    }
+
+    /// The generic operand list of a V+ statement, with its count checked.
+    fn operand_list(
+        &mut self,
+        word: &str,
+        rest: Tokens<'t, 'src>,
+        min: usize,
+        max: usize,
+        usage: &str,
+    ) -> Vec<Option<Expr>> {
+        if rest.is_empty() {
+            if min > 0 {
+                self.count_error(word, 0, min, max, usage);
+            }
+            return Vec::new();
+        }
+        let (output, errors) =
+            run_line!(self.parsers, operands, rest, self.end_of_line, self.errors);
+        self.report_rich(errors);
+        let Some(operands) = output else {
+            return Vec::new();
+        };
+        self.refuse_modifiers_and_until(&operands, word, usage);
         let count = operands.args.len();
         if count < min || count > max {
             self.count_error(word, count, min, max, usage);
