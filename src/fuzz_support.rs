@@ -192,17 +192,23 @@ pub fn cell_file(text: &str, steps: u64) -> Option<Cell> {
     Some(cell)
 }
 
-/// Dry-runs `source` as `rpl check` and the language server do (parsed, no syntax errors, its
-/// first program in `cell` on `robot`, at most `steps` steps): every problem has a code and a
+/// Dry-runs `source` as `rpl check` and the language server do (parsed, loaded as `rpl run`
+/// loads it whatever its syntax errors, its first program in `cell` on `robot`, at most
+/// `steps` steps): every problem has a code and a
 /// span inside the text on character boundaries, and every number of the report is finite
 /// (the JSON and SARIF reports would print a NaN as `null`).
 pub fn check_program(source: &str, robot: &Robot, cell: &Cell, steps: u64) -> Ended {
     let (module, syntax) = crate::parser::parse_module(source);
-    if syntax.iter().any(|d| d.is_error()) {
+    if !module
+        .items
+        .iter()
+        .any(|item| matches!(item, crate::ast::Item::Program(_)))
+    {
         return Ended::NotLoaded;
     }
     let options = crate::dryrun::Options {
         step_budget: steps,
+        syntax_errors: syntax.into_iter().filter(|d| d.is_error()).collect(),
         ..crate::dryrun::Options::default()
     };
     let report = crate::dryrun::run(&module, source, "fuzz.rpl", robot, cell, &options);

@@ -240,26 +240,110 @@ fn a_huge_robot_file_is_refused_by_every_command() {
     }
 }
 
+/// `(code, line)` of every diagnostic of a `rpl check --format json` report.
+fn check_findings(output: &Output) -> Vec<(String, u64)> {
+    let report: serde_json::Value = serde_json::from_str(&stdout(output)).expect("JSON");
+    report["diagnostics"]
+        .as_array()
+        .expect("diagnostics")
+        .iter()
+        .map(|d| {
+            (
+                d["code"].as_str().unwrap().to_string(),
+                d["line"].as_u64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// `(code, line)` of every rendered diagnostic of `rpl run`'s standard error (the code line,
+/// then the `[file:line:column]` of its source window).
+fn run_findings(output: &Output, file: &str) -> Vec<(String, u64)> {
+    let name = std::path::Path::new(file)
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap();
+    let text = stderr(output);
+    let mut found = Vec::new();
+    let mut code = None;
+    for line in text.lines() {
+        let line = line.trim();
+        if line.starts_with("rpl::") {
+            code = Some(line.to_string());
+        } else if let Some(at) = line.find(&format!("{name}:"))
+            && let Some(code) = code.take()
+        {
+            let rest = &line[at + name.len() + 1..];
+            let number = rest.split(':').next().unwrap().parse().unwrap();
+            found.push((code, number));
+        }
+    }
+    found
+}
+
 #[test]
-fn a_program_defined_twice_does_not_run_and_does_not_check() {
-    let file = write(
+fn run_and_check_load_a_module_with_errors_alike() {
+    // One rule for both commands: a module is loaded as V+'s LOAD loads it (eV+ OS Reference
+    // Guide, LOAD): a program already in memory keeps its first definition (the second is
+    // `rpl::syntax::duplicate_program`), a program with a syntax error is loaded as not
+    // executable. `rpl run` runs what is loaded; `rpl check` dry-runs the same memory, so both
+    // report the same problems at the same lines, and the syntax error fails the check.
+    let twice = write(
         "twice.rpl",
-        ".PROGRAM main()\n    TYPE \"first\"\n.END\n.PROGRAM MAIN()\n    TYPE \"second\"\n.END\n",
+        ".PROGRAM main()\n    CALL b()\n    TYPE \"after\"\n.END\n.PROGRAM b()\n    TYPE 1/0\n.END\n.PROGRAM B()\n    TYPE \"second\"\n.END\n",
     );
-    let run = rpl(&["run", &file]);
-    // Since the program memory (issue 20) `rpl run` loads a module as V+'s LOAD does: a
-    // program that is already in memory stays, the second definition is refused with the
-    // same diagnostic `rpl check` gives, and the rest runs (exit status 0). Never the second.
-    assert!(!stdout(&run).contains("second"), "{}", stdout(&run));
-    assert!(
-        stderr(&run).contains("rpl::syntax::duplicate_program"),
-        "{}",
-        stderr(&run)
+    let bad_line = write(
+        "bad_line.rpl",
+        ".PROGRAM main()\n    TYPE \"one\"\n    CALL b()\n    TYPE \"two\"\n.END\n.PROGRAM b()\n    x = = 3\n.END\n",
     );
-    let check = rpl(&["check", &file]);
-    assert_ne!(check.status.code(), Some(0));
-    let text = stdout(&check) + &stderr(&check);
-    assert!(text.contains("rpl::syntax::duplicate_program"), "{text}");
+    let cases = [
+        (
+            &twice,
+            vec![
+                ("rpl::syntax::duplicate_program", 8),
+                // The first definition runs: its division by zero, never the second's TYPE.
+                ("rpl::runtime::division_by_zero", 6),
+            ],
+        ),
+        (
+            &bad_line,
+            vec![
+                ("rpl::syntax::expected_expression", 7),
+                ("rpl::runtime::not_executable", 3),
+            ],
+        ),
+    ];
+    for (file, want) in cases {
+        let want: Vec<(String, u64)> = want.iter().map(|(c, l)| (c.to_string(), *l)).collect();
+        let run = rpl(&["run", file]);
+        assert_eq!(run.status.code(), Some(1), "{}", stderr(&run));
+        assert!(!stdout(&run).contains("second"), "{}", stdout(&run));
+        assert!(!stdout(&run).contains("after"), "{}", stdout(&run));
+        assert!(!stdout(&run).contains("two"), "{}", stdout(&run));
+        assert_eq!(run_findings(&run, file), want, "rpl run {file}");
+        let check = rpl(&["check", file, "--format", "json"]);
+        assert_eq!(check.status.code(), Some(1), "{}", stderr(&check));
+        assert_eq!(check_findings(&check), want, "rpl check {file}");
+    }
+    // A syntax error in a program that is never called: `rpl run` runs the others (exit 0),
+    // `rpl check` still dry-runs them and fails on the syntax error alone.
+    let uncalled = write(
+        "uncalled.rpl",
+        ".PROGRAM main()\n    TYPE \"one\"\n.END\n.PROGRAM b()\n    x = = 3\n.END\n",
+    );
+    let run = rpl(&["run", &uncalled]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    assert_eq!(stdout(&run).lines().next(), Some("one"));
+    let check = rpl(&["check", &uncalled, "--format", "json"]);
+    assert_eq!(check.status.code(), Some(1));
+    assert_eq!(
+        check_findings(&check),
+        vec![("rpl::syntax::expected_expression".to_string(), 5)]
+    );
+    let report: serde_json::Value = serde_json::from_str(&stdout(&check)).unwrap();
+    let dry_run = &report["files"][0]["programs"][0];
+    assert_eq!(dry_run["program"], "main", "{dry_run}");
 }
 
 #[test]

@@ -337,14 +337,18 @@ fn check_file(
         ));
     }
     result.stage = "static checks";
-    if setup.args.no_run || parse.has_errors() {
-        if parse.has_errors() && !setup.args.no_run {
-            result
-                .notes
-                .push("no dry run: the file has syntax errors".into());
-        }
+    if setup.args.no_run {
         result.source = source.clone();
         return result;
+    }
+    // A file with syntax errors is dry-run as `rpl run` loads it (V+'s LOAD): its programs
+    // with errors are not executable, a second definition is not loaded. The syntax errors
+    // still fail the check.
+    if parse.has_errors() {
+        result.notes.push(
+            "dry run of what `rpl run` loads (as V+'s LOAD): a program with a syntax error is not executable, a second definition is not loaded"
+                .into(),
+        );
     }
     let module = &parse.module;
     let programs: Vec<String> = module
@@ -403,6 +407,12 @@ fn check_file(
         program: Some(program),
         step_budget: setup.args.steps,
         other_modules,
+        syntax_errors: parse
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .cloned()
+            .collect(),
         ..Options::default()
     };
     let report = crate::dryrun::run(module, &source, &name, &setup.robot, &cell, &options);

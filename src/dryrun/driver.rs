@@ -32,7 +32,7 @@ pub const NEAR_SINGULARITY: f64 = 2e-3;
 const RECENT_LINES: usize = 4096;
 
 /// Runs the dry run of one program of `module` (parsed from `source`, named `file_name` in
-/// diagnostics, without syntax errors) on `robot` in `cell`. See the module documentation of
+/// diagnostics, with the syntax errors `options.syntax_errors`) on `robot` in `cell`. See the module documentation of
 /// `crate::dryrun`.
 pub fn run(
     module: &Module,
@@ -44,7 +44,15 @@ pub fn run(
 ) -> ProgramReport {
     let mut engine_options = EngineOptions::default();
     engine_options.controller.plan.dt = options.dt;
-    let mut engine = Engine::new(module, source, file_name, robot.clone(), engine_options);
+    // Loaded as `rpl run` loads it: programs with syntax errors not executable.
+    let mut engine = Engine::new(
+        &Module::default(),
+        source,
+        file_name,
+        robot.clone(),
+        engine_options,
+    );
+    engine.add_module(module, source, file_name, &options.syntax_errors);
     for other in &options.other_modules {
         engine.add_module(
             &other.module,

@@ -220,6 +220,10 @@ pub struct Options {
     /// happens inside their programs is reported at the CALL in the dry-run module that led
     /// there.
     pub other_modules: Vec<std::sync::Arc<OtherModule>>,
+    /// The dry-run module's own syntax diagnostics. The module is loaded as `rpl run` loads it
+    /// (V+'s LOAD): a program with an error in it is not executable (calling it is
+    /// `rpl::runtime::not_executable`), a second definition of a program is not loaded.
+    pub syntax_errors: Vec<crate::parser::SyntaxError>,
 }
 
 /// A module loaded beside the one dry-run.
@@ -251,6 +255,7 @@ impl Default for Options {
             config: None,
             prompt_answers: Vec::new(),
             other_modules: Vec::new(),
+            syntax_errors: Vec::new(),
         }
     }
 }

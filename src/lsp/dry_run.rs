@@ -87,13 +87,9 @@ impl DryRun for CheckDryRun {
         let Some(first) = request.modules.first() else {
             return Err("no module to dry-run".to_string());
         };
+        // Dry-run as `rpl check` does: what `rpl run` would load, programs with syntax
+        // errors not executable (their errors are the editor's syntax diagnostics already).
         let (module, syntax) = crate::parser::parse_module(&first.source);
-        if syntax.iter().any(|d| d.is_error()) {
-            return Err(format!(
-                "`{}` has syntax errors: fix them before a dry run",
-                first.name
-            ));
-        }
         let robot = crate::robot::load_robot(&request.robot)
             .map_err(|err| format!("robot `{}`: {err}", request.robot))?;
         let cell = crate::cell::load_cell(&request.cell)
@@ -114,6 +110,7 @@ impl DryRun for CheckDryRun {
             program: Some(request.program.clone()),
             step_budget: EDITOR_STEP_BUDGET,
             other_modules,
+            syntax_errors: syntax.into_iter().filter(|d| d.is_error()).collect(),
             ..crate::dryrun::Options::default()
         };
         let report =
@@ -147,5 +144,33 @@ pub const UNAVAILABLE: &str = "the dry run is not available in this server: no p
 impl DryRun for Unavailable {
     fn run(&self, _request: &DryRunRequest) -> Result<Vec<DryRunProblem>, String> {
         Err(UNAVAILABLE.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_module_with_a_syntax_error_is_dry_run_as_rpl_run_loads_it() {
+        // `b` has a bad line: loaded not executable, so the CALL of it fails (line 3), as
+        // under `rpl run`; before, the editor got no dry run at all for such a module.
+        let source = ".PROGRAM main()\n    TYPE \"one\"\n    CALL b()\n.END\n\
+                      .PROGRAM b()\n    x = = 3\n.END\n";
+        let request = DryRunRequest {
+            modules: vec![DryRunModule {
+                path: None,
+                name: "bad.rpl".into(),
+                source: source.into(),
+            }],
+            program: "main".into(),
+            robot: "puma560".into(),
+            cell: "empty".into(),
+        };
+        let problems = CheckDryRun.run(&request).expect("a dry run");
+        let codes: Vec<&str> = problems.iter().map(|p| p.code.as_str()).collect();
+        assert_eq!(codes, ["rpl::runtime::not_executable"], "{problems:?}");
+        let call = source.find("b()\n.END").unwrap();
+        assert_eq!(problems[0].span.start, call, "{problems:?}");
     }
 }
