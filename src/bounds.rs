@@ -49,20 +49,10 @@ impl Range {
     }
 }
 
-/// A number as a message shows it: plain decimal from 1e-5 to below 1e15 (and zero), exponent
-/// form outside (`1e308`, `1.7e-9`), so that a huge value is not 300 digits; `inf` and `NaN`
-/// as such. The shortest text that reads back as the same value.
+/// A number as a message shows it ([`crate::numtext::Num`]: exponent form when huge or tiny,
+/// so that a huge value is not 300 digits; the shortest text that reads back as the value).
 pub fn readable(x: f64) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    let magnitude = x.abs();
-    if magnitude == 0.0 || (1e-5..1e15).contains(&magnitude) {
-        let text = format!("{x}");
-        if text == "-0" { "0".to_string() } else { text }
-    } else {
-        format!("{x:e}")
-    }
+    crate::numtext::Num(x).to_string()
 }
 
 #[cfg(test)]

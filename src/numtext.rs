@@ -34,6 +34,9 @@ impl fmt::Display for Num {
         let x = self.0;
         if is_huge(x) || (x != 0.0 && x.abs() < TINY_BELOW) {
             f.write_str(&exponent(x))
+        } else if x == 0.0 {
+            // Minus zero too: "-0" in a message reads as a mistake.
+            f.write_str("0")
         } else {
             write!(f, "{x}")
         }
@@ -69,6 +72,7 @@ mod tests {
         assert_eq!(Num(3e-9).to_string(), "3e-9");
         assert_eq!(Num(0.25).to_string(), "0.25");
         assert_eq!(Num(0.0).to_string(), "0");
+        assert_eq!(Num(-0.0).to_string(), "0");
         assert_eq!(Num(f64::INFINITY).to_string(), "inf");
         assert_eq!(Fixed(4178.6251, 3).to_string(), "4178.625");
         assert_eq!(Fixed(1e308, 3).to_string(), "1e308");

@@ -549,7 +549,11 @@ impl Ctx<'_> {
                     return Err(self.invalid(
                         "threshold",
                         &label("threshold"),
-                        format!("{threshold} mm is beyond the sensor's range of {range} mm"),
+                        format!(
+                            "{threshold} mm is beyond the sensor's range of {range} mm",
+                            threshold = crate::numtext::Num(threshold),
+                            range = crate::numtext::Num(range)
+                        ),
                         v.span(),
                     ));
                 }

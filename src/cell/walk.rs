@@ -243,7 +243,7 @@ impl Ctx<'_> {
             Err(self.invalid(
                 key,
                 label,
-                format!("must be positive, found {n}"),
+                format!("must be positive, found {n}", n = crate::numtext::Num(n)),
                 value.span(),
             ))
         }
@@ -263,7 +263,10 @@ impl Ctx<'_> {
             Err(self.invalid(
                 key,
                 label,
-                format!("must not be negative, found {n}"),
+                format!(
+                    "must not be negative, found {n}",
+                    n = crate::numtext::Num(n)
+                ),
                 value.span(),
             ))
         }

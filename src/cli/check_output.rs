@@ -323,7 +323,7 @@ impl Diagnostic for ProblemDiagnostic<'_> {
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let label = match self.problem.t {
-            Some(t) => format!("here, t = {t:.3} s"),
+            Some(t) => format!("here, t = {t} s", t = crate::numtext::Fixed(t, 3)),
             None => "here".into(),
         };
         Some(Box::new(std::iter::once(

@@ -505,7 +505,7 @@ impl Driver {
                 GripFinding::ClosedOnNothing { closed_line, t } => self.simple(
                     "rpl::dryrun::grip_nothing",
                     Severity::Warning,
-                    format!("the jaws close on nothing here (t = {t:.3} s)"),
+                    format!("the jaws close on nothing here (t = {t} s)", t = crate::numtext::Fixed(t, 3)),
                     "nothing is between the jaws at this point: check the location of the part",
                     closed_line,
                     Some(t),

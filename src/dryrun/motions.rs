@@ -80,7 +80,12 @@ fn position_along(
 
 fn at_position(p: Option<[f64; 3]>) -> String {
     p.map_or_else(String::new, |[x, y, z]| {
-        format!(" (tool at {x:.1}, {y:.1}, {z:.1})")
+        format!(
+            " (tool at {x}, {y}, {z})",
+            x = crate::numtext::Fixed(x, 1),
+            y = crate::numtext::Fixed(y, 1),
+            z = crate::numtext::Fixed(z, 1)
+        )
     })
 }
 

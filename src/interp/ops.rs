@@ -147,7 +147,11 @@ pub fn binary(op: BinaryOp, left: &Value, right: &Value) -> Result<Value, ValueE
                 return Err(ValueError::bad_argument(
                     sym,
                     1,
-                    format!("a negative base ({a}) needs a whole exponent, not {b}"),
+                    format!(
+                        "a negative base ({a}) needs a whole exponent, not {b}",
+                        a = crate::numtext::Num(a),
+                        b = crate::numtext::Num(b)
+                    ),
                     "the power of a negative number is real only for whole exponents",
                 ));
             }
@@ -244,7 +248,10 @@ fn whole(sym: &str, argument: usize, x: f64) -> Result<i64, ValueError> {
         return Err(ValueError::bad_argument(
             sym,
             argument,
-            format!("{x} is not a whole number within 2^53"),
+            format!(
+                "{x} is not a whole number within 2^53",
+                x = crate::numtext::Num(x)
+            ),
             "bitwise operators take whole numbers",
         ));
     }

@@ -74,7 +74,7 @@ pub fn state_text(pendant: &Pendant, refusals: usize) -> String {
     let mut out = String::new();
     let increment = match pendant.increment() {
         Increment::Continuous => "continuous".to_string(),
-        Increment::Step(step) => format!("step {step}"),
+        Increment::Step(step) => format!("step {step}", step = crate::numtext::Num(step)),
     };
     out.push_str(&format!(
         "mode {}, speed {} %, jog {increment}, enable {}, E-STOP {}, power {}\n",

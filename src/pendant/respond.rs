@@ -137,14 +137,19 @@ impl Pendant {
         if self.mode == Mode::Comp {
             self.engine.set_monitor_speed(percent);
         }
-        self.say(format!("speed {percent} %"));
+        self.say(format!(
+            "speed {percent} %",
+            percent = crate::numtext::Num(percent)
+        ));
     }
 
     fn set_increment(&mut self, increment: Increment) {
         self.increment = increment;
         self.say(match increment {
             Increment::Continuous => "jog continuous (while the key repeats)".to_string(),
-            Increment::Step(step) => format!("jog by steps of {step}"),
+            Increment::Step(step) => {
+                format!("jog by steps of {step}", step = crate::numtext::Num(step))
+            }
         });
     }
 

@@ -345,7 +345,10 @@ pub fn parse_line(line: &str) -> Result<Option<Command>, BadLine> {
             if !(1.0..=100.0).contains(&percent) {
                 return Err(bad(
                     word,
-                    format!("speed {percent} is out of range"),
+                    format!(
+                        "speed {percent} is out of range",
+                        percent = crate::numtext::Num(percent)
+                    ),
                     "1 to 100",
                     Some("the speed override is a percentage from 1 to 100".into()),
                 ));

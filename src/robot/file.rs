@@ -325,7 +325,7 @@ impl Ctx<'_> {
             Err(self.invalid(
                 key,
                 label,
-                format!("must be positive, found {n}"),
+                format!("must be positive, found {n}", n = crate::numtext::Num(n)),
                 value.span(),
             ))
         }
@@ -664,7 +664,7 @@ impl Ctx<'_> {
             Err(self.invalid(
                 key,
                 label,
-                format!("must be 0 or more, found {n}"),
+                format!("must be 0 or more, found {n}", n = crate::numtext::Num(n)),
                 value.span(),
             ))
         }
@@ -682,7 +682,10 @@ impl Ctx<'_> {
             Err(self.invalid(
                 key,
                 label,
-                format!("must be a positive integer, found {n}"),
+                format!(
+                    "must be a positive integer, found {n}",
+                    n = crate::numtext::Num(n)
+                ),
                 value.span(),
             ))
         }

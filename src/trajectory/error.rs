@@ -183,7 +183,7 @@ pub enum PlanError {
 /// when that would be a long row of digits (`1e300`); `inf` for a speed that rounds to zero.
 fn seconds(duration: f64) -> String {
     if duration.is_finite() && duration.abs() < 1e12 {
-        format!("{duration:.3}")
+        format!("{duration}", duration = crate::numtext::Fixed(duration, 3))
     } else {
         crate::bounds::readable(duration)
     }

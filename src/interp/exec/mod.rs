@@ -323,7 +323,7 @@ impl Engine {
                 if !(s >= 0.0 && s.is_finite()) {
                     return Err(RuntimeError::new(
                         bad_operand(
-                            format!("DELAY {s} is not a duration"),
+                            format!("DELAY {s} is not a duration", s = crate::numtext::Num(s)),
                             "DELAY takes seconds, 0 or more",
                         ),
                         seconds.span,
@@ -334,7 +334,7 @@ impl Engine {
                     Flow::Next
                 } else {
                     Flow::Wait(crate::interp::engine::Wait::Delay {
-                        until_tick: self.controller.ticks() + periods,
+                        until_tick: self.controller.ticks().saturating_add(periods),
                     })
                 })
             }
@@ -585,7 +585,7 @@ impl Engine {
                 ValueError::BadArgument {
                     operation: what.to_string(),
                     argument: 0,
-                    reason: format!("{x} is not a whole number"),
+                    reason: format!("{x} is not a whole number", x = crate::numtext::Num(x)),
                     help: format!("{what} takes a whole number"),
                 },
                 expr.span,

@@ -300,7 +300,10 @@ impl Engine {
                 if !(value > 0.0 && value.is_finite()) {
                     return Err(RuntimeError::new(
                         RuntimeErrorKind::BadOperand {
-                            what: format!("SPEED {value} is not a positive speed"),
+                            what: format!(
+                                "SPEED {value} is not a positive speed",
+                                value = crate::numtext::Num(value)
+                            ),
                             help: "SPEED takes a positive percentage (or mm/s with MMPS)".into(),
                         },
                         speed.span,
@@ -435,7 +438,7 @@ impl Engine {
                         if !(percent > 0.0 && percent.is_finite()) {
                             return Err(RuntimeError::new(
                                 RuntimeErrorKind::BadOperand {
-                                    what: format!("tolerance {percent} % is not positive"),
+                                    what: format!("tolerance {percent} % is not positive", percent = crate::numtext::Num(percent)),
                                     help: "FINE and COARSE take a percentage of the standard tolerance, more than 0".into(),
                                 },
                                 expr.span,
@@ -496,7 +499,7 @@ impl Engine {
                         // their own time too, and the longer of the two counts.
                         let hand_time = self.controller.system().parameter("HAND.TIME");
                         let periods = (hand_time / self.controller.dt() - 1e-9).ceil().max(0.0);
-                        let until_tick = self.controller.ticks() + periods as u64;
+                        let until_tick = self.controller.ticks().saturating_add(periods as u64);
                         return Ok(Flow::Wait(Wait::Gripper { until_tick }));
                     }
                 }

@@ -118,7 +118,7 @@ pub(crate) fn whole_argument(
         return Err(ValueError::bad_argument(
             function,
             index,
-            format!("{x} is not a whole number"),
+            format!("{x} is not a whole number", x = crate::numtext::Num(x)),
             format!("{function} takes whole numbers"),
         ));
     }

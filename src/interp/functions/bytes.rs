@@ -31,7 +31,10 @@ pub(crate) fn call(name: &str, args: &[Value]) -> Result<Value, ValueError> {
                 return Err(ValueError::bad_argument(
                     name,
                     0,
-                    format!("{x} is beyond the range of a single-precision number"),
+                    format!(
+                        "{x} is beyond the range of a single-precision number",
+                        x = crate::numtext::Num(x)
+                    ),
                     "single precision reaches about ±3.4e38; use $DBLB for larger values",
                 ));
             }
@@ -101,7 +104,10 @@ fn unpack<const N: usize>(name: &str, args: &[Value]) -> Result<[u8; N], ValueEr
                 return Err(ValueError::bad_argument(
                     name,
                     1,
-                    format!("{x} is not a character position"),
+                    format!(
+                        "{x} is not a character position",
+                        x = crate::numtext::Num(x)
+                    ),
                     "positions count from 1",
                 ));
             }

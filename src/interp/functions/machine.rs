@@ -86,7 +86,7 @@ pub fn call_machine_of(
             return Err(ValueError::bad_argument(
                 n,
                 i,
-                format!("{x} is not a whole number"),
+                format!("{x} is not a whole number", x = crate::numtext::Num(x)),
                 format!("{n} takes whole numbers"),
             ));
         }

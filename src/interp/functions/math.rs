@@ -51,7 +51,10 @@ pub(crate) fn call(
                 return Err(ValueError::bad_argument(
                     name,
                     0,
-                    format!("the tangent of {a} degrees is infinite"),
+                    format!(
+                        "the tangent of {a} degrees is infinite",
+                        a = crate::numtext::Num(a)
+                    ),
                     "TAN is defined for angles that are not an odd multiple of 90 degrees",
                 ));
             }
@@ -63,7 +66,7 @@ pub(crate) fn call(
                 return Err(ValueError::bad_argument(
                     name,
                     0,
-                    format!("{x} is outside [-1, 1]"),
+                    format!("{x} is outside [-1, 1]", x = crate::numtext::Num(x)),
                     format!("{name} takes a value from -1 to 1"),
                 ));
             }
@@ -81,7 +84,7 @@ pub(crate) fn call(
                 return Err(ValueError::bad_argument(
                     name,
                     0,
-                    format!("{x} is negative"),
+                    format!("{x} is negative", x = crate::numtext::Num(x)),
                     "SQRT takes a value of 0 or more",
                 ));
             }

@@ -332,7 +332,7 @@ pub(crate) fn call(name: &str, args: &[Value]) -> Result<Value, ValueError> {
             return Err(ValueError::bad_argument(
                 name,
                 i,
-                format!("{x} is not a whole number"),
+                format!("{x} is not a whole number", x = crate::numtext::Num(x)),
                 format!("the {what} is a whole number"),
             ));
         }

@@ -284,7 +284,7 @@ impl Engine {
         let for_event = mask & 1 != 0;
         let until_tick = (timeout > 0.0).then(|| {
             let periods = (timeout / self.controller.dt() - 1e-9).ceil().max(1.0) as u64;
-            self.controller.ticks() + periods
+            self.controller.ticks().saturating_add(periods)
         });
         if !for_event && until_tick.is_none() {
             return Ok(Flow::Next);

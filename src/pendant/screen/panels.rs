@@ -47,7 +47,7 @@ pub fn draw_status(frame: &mut Frame, area: Rect, pendant: &Pendant) {
     let controller = pendant.controller();
     let increment = match pendant.increment() {
         Increment::Continuous => "continuous".to_string(),
-        Increment::Step(step) => format!("step {step}"),
+        Increment::Step(step) => format!("step {step}", step = crate::numtext::Num(step)),
     };
     let mode_colour = match pendant.mode() {
         Mode::Comp => Color::Magenta,
