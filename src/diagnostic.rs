@@ -144,8 +144,7 @@ pub fn render_file_diagnostics(
         out.push_str(&format!(
             "... and {more} more diagnostic{} in {name} ({errors} error{}); `rpl check --format json {name}` lists them all\n",
             if more == 1 { "" } else { "s" },
-            if errors == 1 { "" } else { "s" },
-        ));
+            if errors == 1 { "" } else { "s" }));
     }
     out
 }

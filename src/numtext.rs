@@ -25,13 +25,17 @@ pub fn is_huge(x: f64) -> bool {
 }
 
 /// A number in a message: the shortest text that reads back as the same number, in exponent
-/// form when huge or tiny (`0.25`, `360`, `1.7e308`, `3e-9`).
+/// form when huge or tiny (`0.25`, `360`, `1.7e308`, `3e-9`). With a precision (`{:.3}`) it
+/// prints that many decimals, as `Fixed` does (exponent form when huge).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Num(pub f64);
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let x = self.0;
+        if let Some(decimals) = f.precision() {
+            return fmt::Display::fmt(&Fixed(x, decimals), f);
+        }
         if is_huge(x) || (x != 0.0 && x.abs() < TINY_BELOW) {
             f.write_str(&exponent(x))
         } else if x == 0.0 {
@@ -77,6 +81,9 @@ mod tests {
         assert_eq!(Fixed(4178.6251, 3).to_string(), "4178.625");
         assert_eq!(Fixed(1e308, 3).to_string(), "1e308");
         assert_eq!(Fixed(-1.5e16, 1).to_string(), "-1.5e16");
+        assert_eq!(format!("{:.2}", Num(2.0 / 3.0)), "0.67");
+        assert_eq!(format!("{:.1}", Num(1e300)), "1e300");
+        assert_eq!(format!("{:.3}", Num(0.0)), "0.000");
         // Every form reads back as the same number.
         for x in [
             1.7e308,

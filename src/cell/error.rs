@@ -225,7 +225,10 @@ pub enum CellFileError {
     },
 
     /// A box that reaches into the table top.
-    #[error("{file}: box `{name}` goes {depth} mm into the table")]
+    #[error(
+        "{file}: box `{name}` goes {depth} mm into the table",
+        depth = crate::numtext::Num(*depth)
+    )]
     #[diagnostic(code(rpl::cell::in_table))]
     InTable {
         file: Arc<str>,
@@ -242,7 +245,10 @@ pub enum CellFileError {
     },
 
     /// Two solids that share volume: a box with another box, or a box with an obstacle.
-    #[error("{file}: {first_name} and {second_name} overlap by {depth} mm")]
+    #[error(
+        "{file}: {first_name} and {second_name} overlap by {depth} mm",
+        depth = crate::numtext::Num(*depth)
+    )]
     #[diagnostic(code(rpl::cell::overlap))]
     Overlap {
         file: Arc<str>,
@@ -261,7 +267,10 @@ pub enum CellFileError {
     },
 
     /// A box with nothing under its bottom face: not on the table, an obstacle or another box.
-    #[error("{file}: box `{name}` floats: nothing is under its bottom face at z = {bottom} mm")]
+    #[error(
+        "{file}: box `{name}` floats: nothing is under its bottom face at z = {bottom} mm",
+        bottom = crate::numtext::Num(*bottom)
+    )]
     #[diagnostic(code(rpl::cell::floating))]
     Floating {
         file: Arc<str>,

@@ -385,7 +385,12 @@ impl Ctx<'_> {
             return Err(CellFileError::NotUpright {
                 file: self.file.clone(),
                 object: where_,
-                rpy: format!("[{}, {}, {}]", angles[0], angles[1], angles[2]),
+                rpy: format!(
+                    "[{}, {}, {}]",
+                    crate::numtext::Num(angles[0]),
+                    crate::numtext::Num(angles[1]),
+                    crate::numtext::Num(angles[2])
+                ),
                 src: self.src(),
                 span: span(rpy_span.unwrap_or(xyz_span)),
                 help: "boxes and obstacles stand on a face: rx and ry multiples of 90 deg (any rz)"
@@ -495,7 +500,7 @@ impl Ctx<'_> {
             _ => {
                 let help = match nearest_key(&kind_word, SENSOR_KINDS) {
                     Some(guess) => format!(
-                        "did you mean \"{guess}\"? a sensor kind is \"force\" (FORCE(), N), \"part_present\" (HELD()) or \"proximity\" (PROXIMITY(), mm)"
+                        "did you mean \"{guess}\"? a sensor kind is \"force\" (FORCE(), N), \"part_present\" (HELD()) or \"proximity\" (PROXIMITY(), mm)",
                     ),
                     None => "a sensor kind is \"force\" (FORCE(), N), \"part_present\" (HELD()) or \"proximity\" (PROXIMITY(), mm)".to_owned(),
                 };

@@ -129,7 +129,10 @@ fn signals(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFileErro
             .zip(&spans.events)
             .find(|(e, _)| e.signal == event.signal && (e.t - event.t).abs() < 1e-9);
         if let Some((_, first)) = earlier {
-            let reason = format!("two scripted events switch it at t = {} s", event.t);
+            let reason = format!(
+                "two scripted events switch it at t = {} s",
+                crate::numtext::Num(event.t)
+            );
             let help = "one event per signal and time: delete one, or move it to another time";
             return Err(conflict(
                 event.signal,
@@ -187,7 +190,7 @@ fn layout(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFileError
                 table: span(height_at.clone()),
                 help: format!(
                     "a box on the table has its centre half its height above the top: z = {}",
-                    round_mm(top.top + half_height)
+                    crate::numtext::Num(round_mm(top.top + half_height))
                 ),
             });
         }
@@ -240,9 +243,8 @@ fn layout(ctx: &Ctx<'_>, cell: &Cell, spans: &Spans) -> Result<(), CellFileError
         let help = match below {
             Some((what, top)) => format!(
                 "a box rests on something: to stand it on {what} (top at z = {}), put its centre at z = {}",
-                round_mm(*top),
-                round_mm(top + half_height)
-            ),
+                crate::numtext::Num(round_mm(*top)),
+                crate::numtext::Num(round_mm(top + half_height))),
             None if table.is_none() => "a box rests on something: the cell has no [table], so stand it on an obstacle or another box".to_owned(),
             None => "a box rests on something: nothing lies under it; move it over the table, an obstacle or another box".to_owned(),
         };

@@ -290,7 +290,12 @@ impl Ctx<'_> {
                     .as_ref()
                     .and_then(|e| e.get(i))
                     .map_or(value.span(), |e| e.span());
-                return Err(self.invalid(key, label, format!("must be positive, found {n}"), at));
+                return Err(self.invalid(
+                    key,
+                    label,
+                    format!("must be positive, found {n}", n = crate::numtext::Num(*n)),
+                    at,
+                ));
             }
         }
         Ok(values)

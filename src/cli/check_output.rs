@@ -401,7 +401,10 @@ pub fn robustness_findings(
     let p = &robustness.perturbation;
     let bounds = format!(
         "tool {} mm, {} deg; base {} mm, {} deg",
-        p.tool.mm, p.tool.deg, p.base.mm, p.base.deg
+        crate::numtext::Num(p.tool.mm),
+        crate::numtext::Num(p.tool.deg),
+        crate::numtext::Num(p.base.mm),
+        crate::numtext::Num(p.base.deg)
     );
     robustness
         .motions
@@ -457,22 +460,27 @@ pub fn program_summary(report: &ProgramReport) -> String {
     let mut text = format!(
         "{}: cycle time {:.3} s, {}, tool path {:.1} mm",
         report.program,
-        report.cycle_time,
+        crate::numtext::Num(report.cycle_time),
         plural(report.motion_count as usize, "motion"),
-        report.path_length
+        crate::numtext::Num(report.path_length)
     );
     if let Some(m) = report.joint_margin {
         let _ = write!(
             text,
             "; nearest a joint limit: joint {} by {:.1} (line {}, t = {:.3} s)",
-            m.joint, m.margin, m.line, m.t
+            m.joint,
+            crate::numtext::Num(m.margin),
+            m.line,
+            crate::numtext::Num(m.t)
         );
     }
     if let Some(m) = report.manipulability {
         let _ = write!(
             text,
             "; lowest manipulability {:.2e} (line {}, t = {:.3} s)",
-            m.value, m.line, m.t
+            m.value,
+            m.line,
+            crate::numtext::Num(m.t)
         );
     }
     if !report.uncovered.is_empty() {
@@ -535,7 +543,11 @@ pub fn human(results: &[FileResult]) -> (String, String) {
         if let Some(r) = &result.robustness {
             for m in &r.motions {
                 let margin = m.worst_margin.map_or(String::new(), |w| {
-                    format!(", worst joint margin joint {} {:.1}", w.joint, w.margin)
+                    format!(
+                        ", worst joint margin joint {} {:.1}",
+                        w.joint,
+                        crate::numtext::Num(w.margin)
+                    )
                 });
                 let manipulability = m
                     .worst_manipulability

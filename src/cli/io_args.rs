@@ -70,8 +70,8 @@ pub fn parse_replay(path: &Path, text: &str, dt: f64) -> Result<Replayer, String
         return Err(format!(
             "{} was recorded with a control period of {} s; run with --dt {}",
             path.display(),
-            replay.dt,
-            replay.dt
+            crate::numtext::Num(replay.dt),
+            crate::numtext::Num(replay.dt)
         ));
     }
     Ok(replay)

@@ -118,9 +118,13 @@ fn robot_text(robot: &Robot) -> String {
             fixed(joint.alpha, 3),
             d,
             theta,
-            format!("[{}, {}] {unit}", joint.limits[0], joint.limits[1]),
-            format!("{} {unit}/s", joint.max_velocity),
-            format!("{} {unit}/s2", joint.max_acceleration),
+            format!(
+                "[{}, {}] {unit}",
+                crate::numtext::Num(joint.limits[0]),
+                crate::numtext::Num(joint.limits[1])
+            ),
+            format!("{} {unit}/s", crate::numtext::Num(joint.max_velocity)),
+            format!("{} {unit}/s2", crate::numtext::Num(joint.max_acceleration)),
         ));
     }
     out.push_str(&frame_text("base ", &robot.base));
@@ -135,7 +139,7 @@ fn robot_text(robot: &Robot) -> String {
     out.push_str(&format!("ready  [{}]{default}\n", ready.join(", ")));
     out.push_str(&format!(
         "max tool speed  {} mm/s (SPEED 100 for straight-line motions)\n",
-        robot.max_tool_speed
+        crate::numtext::Num(robot.max_tool_speed)
     ));
     out
 }

@@ -368,7 +368,11 @@ impl Driver {
                         Severity::Warning,
                         format!(
                             "joint {} {} limit slows this motion {:.1} times: {:.3} s instead of {:.3} s at the programmed speed",
-                            slow.joint, slow.limit, slow.factor, slow.duration, slow.programmed
+                            slow.joint,
+                            slow.limit,
+                            crate::numtext::Num(slow.factor),
+                            crate::numtext::Num(slow.duration),
+                            crate::numtext::Num(slow.programmed),
                         ),
                         help,
                         Some(c.time()),
@@ -435,7 +439,9 @@ impl Driver {
                 {
                     // The cell is named so that an object the user never placed can be found.
                     problem.message = format!(
-                        "the gripper hits {object} (cell {cell}) at t = {t:.3} s ({depth:.1} mm deep as it is detected; the dry run lets the motion go on)"
+                        "the gripper hits {object} (cell {cell}) at t = {t:.3} s ({depth:.1} mm deep as it is detected; the dry run lets the motion go on)",
+                        t = crate::numtext::Num(t),
+                        depth = crate::numtext::Num(*depth)
                     );
                 }
                 self.report.problems.push(problem);
@@ -456,13 +462,13 @@ impl Driver {
             format!(
                 "the program does not end: after {} steps ({:.1} s simulated) it still waits at line {line}",
                 engine.steps(),
-                c.time()
+                crate::numtext::Num(c.time())
             )
         } else {
             format!(
                 "the program does not end: after {} steps ({:.1} s simulated) it still loops over lines {}",
                 engine.steps(),
-                c.time(),
+                crate::numtext::Num(c.time()),
                 list.join(", ")
             )
         };
@@ -496,8 +502,9 @@ impl Driver {
                     "rpl::dryrun::grip_nothing",
                     Severity::Error,
                     format!(
-                        "the jaws close on nothing here (t = {t:.3} s); the arm then carries nothing to line {released_line}, where they open again"
-                    ),
+                        "the jaws close on nothing here (t = {t:.3} s); the arm then carries nothing to line {released_line}, where they open again",
+                        t = crate::numtext::Num(t,
+                    )),
                     "nothing is between the jaws at this point: check the location of the part, or test HELD() before carrying it",
                     closed_line,
                     Some(t),
@@ -520,8 +527,10 @@ impl Driver {
                     "rpl::dryrun::part_dropped",
                     Severity::Error,
                     format!(
-                        "{part} is let go {height:.1} mm above what is under it and falls onto {onto} (t = {t:.3} s)"
-                    ),
+                        "{part} is let go {height:.1} mm above what is under it and falls onto {onto} (t = {t:.3} s)",
+                        height = crate::numtext::Num(height),
+                        t = crate::numtext::Num(t,
+                    )),
                     "put the part down on its support before opening the jaws",
                     line,
                     Some(t),
@@ -551,9 +560,8 @@ impl Driver {
                     "{who} hits {} (cell {}) at t = {:.3} s, {:.1} mm deep",
                     episode.object,
                     engine.controller().cell().origin,
-                    episode.t,
-                    episode.depth
-                ),
+                    crate::numtext::Num(episode.t),
+                    crate::numtext::Num(episode.depth)),
                 help: Some(
                     "move the location or add a via point so that the arm passes clear of it; link radii are the robot file's `radius`"
                         .into(),
@@ -579,8 +587,9 @@ impl Driver {
                     "rpl::dryrun::near_singular",
                     Severity::Warning,
                     format!(
-                        "the path passes near a singularity at t = {t:.3} s (normalized manipulability {m:.2e}, below {NEAR_SINGULARITY:.0e})"
-                    ),
+                        "the path passes near a singularity at t = {t:.3} s (normalized manipulability {m:.2e}, below {NEAR_SINGULARITY:.0e})",
+                        t = crate::numtext::Num(t,
+                    )),
                     "joints turn fast near a singular pose: move the path away from it (stretched arm, aligned wrist axes)",
                     Some(t),
                 );

@@ -98,22 +98,34 @@ pub fn target_problem(
 ) -> Option<Explanation> {
     let error = solve_near(robot, pose, start, config).err()?;
     let p = pose.translation.vector;
-    let at = format!("({:.1}, {:.1}, {:.1})", p.x, p.y, p.z);
+    let at = format!(
+        "({:.1}, {:.1}, {:.1})",
+        crate::numtext::Num(p.x),
+        crate::numtext::Num(p.y),
+        crate::numtext::Num(p.z)
+    );
     Some(match error {
         IkError::OutOfReach { excess_mm } => explained(
             "rpl::dryrun::out_of_reach",
-            format!("the target {at} is out of reach: too far by {excess_mm:.1} mm"),
+            format!(
+                "the target {at} is out of reach: too far by {excess_mm:.1} mm",
+                excess_mm = crate::numtext::Num(excess_mm)
+            ),
             "move the location closer to the robot, or check BASE and TOOL",
         ),
         IkError::TooClose { deficit_mm } => explained(
             "rpl::dryrun::out_of_reach",
-            format!("the target {at} is out of reach: too close by {deficit_mm:.1} mm"),
+            format!(
+                "the target {at} is out of reach: too close by {deficit_mm:.1} mm",
+                deficit_mm = crate::numtext::Num(deficit_mm)
+            ),
             "move the location away from the robot's base and shoulder",
         ),
         IkError::OrientationUnreachable { error_deg } => explained(
             "rpl::dryrun::out_of_reach",
             format!(
-                "the target {at} has an orientation this arm cannot take: off by {error_deg:.1} deg"
+                "the target {at} has an orientation this arm cannot take: off by {error_deg:.1} deg",
+                error_deg = crate::numtext::Num(error_deg)
             ),
             "give the location an orientation the arm can take",
         ),
@@ -137,7 +149,10 @@ pub fn target_problem(
             explained(
                 "rpl::dryrun::joint_limit",
                 format!(
-                    "the target {at} needs joint {joint} at {value:.1}, {by:.1} beyond its limit {limit}"
+                    "the target {at} needs joint {joint} at {value:.1}, {by:.1} beyond its limit {limit}",
+                    value = crate::numtext::Num(value),
+                    by = crate::numtext::Num(by),
+                    limit = crate::numtext::Num(limit)
                 ),
                 "choose a target the arm reaches within its joint ranges, or another configuration",
             )
@@ -156,7 +171,9 @@ pub fn target_problem(
         } => explained(
             "rpl::dryrun::out_of_reach",
             format!(
-                "the target {at} is out of reach: the nearest pose found is {position_error_mm:.1} mm and {rotation_error_deg:.1} deg away"
+                "the target {at} is out of reach: the nearest pose found is {position_error_mm:.1} mm and {rotation_error_deg:.1} deg away",
+                position_error_mm = crate::numtext::Num(position_error_mm),
+                rotation_error_deg = crate::numtext::Num(rotation_error_deg)
             ),
             "move the location into the robot's workspace, or check BASE and TOOL",
         ),
@@ -209,11 +226,11 @@ pub fn explain_refusal(
             format!(
                 "the path takes joint {} to {:.1} at {:.1}% of its length{}, {:.1} beyond its limit {}",
                 excess.joint,
-                excess.value,
-                excess.fraction * 100.0,
+                crate::numtext::Num(excess.value),
+                crate::numtext::Num(excess.fraction * 100.0),
                 at_position(position_along(robot, kind, start, excess.fraction)),
-                excess.by,
-                excess.limit
+                crate::numtext::Num(excess.by),
+                crate::numtext::Num(excess.limit)
             ),
             "the straight or circular path leaves the joint range: use a joint move, or another path",
         ));
@@ -231,7 +248,12 @@ pub fn explain_refusal(
             let (by, limit) = excess(*value, *min, *max);
             explained(
                 "rpl::dryrun::joint_limit",
-                format!("joint {joint} target {value:.1} is {by:.1} beyond its limit {limit}"),
+                format!(
+                    "joint {joint} target {value:.1} is {by:.1} beyond its limit {limit}",
+                    by = crate::numtext::Num(by),
+                    limit = crate::numtext::Num(limit),
+                    value = crate::numtext::Num(*value)
+                ),
                 "choose a target inside the joint's range",
             )
         }
@@ -247,8 +269,11 @@ pub fn explain_refusal(
                 "rpl::dryrun::path_joint_limit",
                 format!(
                     "at {:.1}% of the path{} joint {joint} would reach {value:.1}, {by:.1} beyond its limit {limit}",
-                    fraction * 100.0,
+                    crate::numtext::Num(fraction * 100.0),
                     at_position(position_along(robot, kind, start, *fraction)),
+                    by = crate::numtext::Num(by),
+                    limit = crate::numtext::Num(limit),
+                    value = crate::numtext::Num(*value)
                 ),
                 "the straight or circular path leaves the joint range: use a joint move, or another path",
             )
@@ -259,8 +284,8 @@ pub fn explain_refusal(
             "rpl::dryrun::singular",
             format!(
                 "the path crosses a singularity at {:.1}% of its length{}: {reason}",
-                fraction * 100.0,
-                at_position(position_along(robot, kind, start, *fraction)),
+                crate::numtext::Num(fraction * 100.0),
+                at_position(position_along(robot, kind, start, *fraction))
             ),
             "move around the singular pose, or use a joint-interpolated motion (MOVE) for this segment",
         ),
@@ -268,8 +293,8 @@ pub fn explain_refusal(
             "rpl::dryrun::configuration_change",
             format!(
                 "the straight path needs a configuration change from {from} to {to} at {:.1}% of its length{}",
-                fraction * 100.0,
-                at_position(position_along(robot, kind, start, *fraction)),
+                crate::numtext::Num(fraction * 100.0),
+                at_position(position_along(robot, kind, start, *fraction))
             ),
             "a straight-line motion keeps the arm configuration: use a joint move (MOVE) to change it",
         ),
@@ -277,8 +302,8 @@ pub fn explain_refusal(
             "rpl::dryrun::out_of_reach",
             format!(
                 "the path leaves the workspace at {:.1}% of its length{}: {reason}",
-                fraction * 100.0,
-                at_position(position_along(robot, kind, start, *fraction)),
+                crate::numtext::Num(fraction * 100.0),
+                at_position(position_along(robot, kind, start, *fraction))
             ),
             "keep the straight or circular path inside the robot's workspace",
         ),

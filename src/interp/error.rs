@@ -125,7 +125,11 @@ pub enum ValueError {
     },
 
     /// An array index is negative, not an integer, or has the wrong number of subscripts.
-    #[error("bad index {index} in subscript {} of {name}: {reason}", subscript + 1)]
+    #[error(
+        "bad index {index} in subscript {} of {name}: {reason}",
+        subscript + 1,
+        index = crate::numtext::Num(*index)
+    )]
     #[diagnostic(
         code(rpl::runtime::bad_index),
         help("array indices are whole numbers from 0; arrays have up to 3 dimensions")

@@ -154,7 +154,7 @@ pub enum RuntimeErrorKind {
     #[error(
         "GRASP caught nothing: the jaws closed to {} mm, less than {} mm",
         Fixed(*opening, 1),
-        Fixed(*minimum, 1)
+        Fixed(*minimum, 1),
     )]
     #[diagnostic(
         code(rpl::runtime::grasp_failed),

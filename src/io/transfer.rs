@@ -49,7 +49,7 @@ impl IoSystem {
                     }));
                     notices.extend(refused.iter().map(|peer| {
                         format!(
-                            "unit {lun}: client from {peer} refused: the server's /CLIENTS are all connected"
+                            "unit {lun}: client from {peer} refused: the server's /CLIENTS are all connected",
                         )
                     }));
                     match server.next_event(max) {

@@ -93,7 +93,7 @@ pub enum IkError {
         "inverse kinematics did not converge after {iterations} iterations \
          (position error {} mm, rotation error {} deg)",
         Fixed(*position_error_mm, 3),
-        Fixed(*rotation_error_deg, 3)
+        Fixed(*rotation_error_deg, 3),
     )]
     #[diagnostic(
         code(rpl::kinematics::not_converged),

@@ -144,7 +144,7 @@ pub fn cap(mut diagnostics: Vec<Diagnostic>) -> Vec<Diagnostic> {
         severity: Some(DiagnosticSeverity::INFORMATION),
         source: Some(SOURCE.to_string()),
         message: format!(
-            "{left_out} more diagnostics in this module are not shown (`rpl check --format json` lists all)"
+            "{left_out} more diagnostics in this module are not shown (`rpl check --format json` lists all)",
         ),
         ..Diagnostic::default()
     });

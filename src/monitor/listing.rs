@@ -164,11 +164,11 @@ impl Session {
             "Cycles left: {cycles}   Monitor speed: {}   Power: {}   Dry run: {}",
             format_real(controller.settings().monitor_speed),
             if self.power() { "on" } else { "off" },
-            if self.dry_run() { "on" } else { "off" },
+            if self.dry_run() { "on" } else { "off" }
         ));
         out.line(format!(
             "Time: {:.3} s   Motions: {}   Robot: {}",
-            controller.time(),
+            crate::numtext::Num(controller.time()),
             controller.motions(),
             controller.robot().name
         ));

@@ -104,7 +104,7 @@ impl BlockBuilder {
                         "not that many FOR, WHILE or DO loops around it",
                     )
                     .with_help(format!(
-                        "{word} n counts the FOR, WHILE and DO blocks around the statement (IF and CASE do not count)"
+                        "{word} n counts the FOR, WHILE and DO blocks around the statement (IF and CASE do not count)",
                     )),
                 );
             }

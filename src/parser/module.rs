@@ -241,8 +241,7 @@ fn prepare<'src>(
                     Code::StringTooLong,
                     format!(
                         "a string of {} characters, more than the {MAX_STRING_LENGTH} a string holds",
-                        super::expr::string_value(raw).chars().count()
-                    ),
+                        super::expr::string_value(raw).chars().count()),
                     *span,
                     "too long",
                 )

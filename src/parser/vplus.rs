@@ -349,7 +349,7 @@ impl<'t, 'src: 't> Builder<'_, 't, 'src> {
                 "expected a number such as 1 or 2",
             )
             .with_help(format!(
-                "{word} n counts the enclosing FOR, WHILE and DO loops; a variable or expression is not allowed"
+                "{word} n counts the enclosing FOR, WHILE and DO loops; a variable or expression is not allowed",
             )),
         );
     }

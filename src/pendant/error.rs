@@ -53,7 +53,7 @@ pub enum PendantError {
     Busy,
 
     /// A jog that went to (or started at) a joint limit.
-    #[error("joint {joint} stopped at its limit {limit}")]
+    #[error("joint {joint} stopped at its limit {limit}", limit = crate::numtext::Num(*limit))]
     #[diagnostic(
         code(rpl::pendant::joint_limit),
         help("jog the joint the other way, or reach the pose another way")
@@ -109,7 +109,7 @@ pub enum PendantError {
     Contact { object: String },
 
     /// A collision (deeper than the collision depth) during a manual motion.
-    #[error("collision with {object} ({depth:.2} mm deep)")]
+    #[error("collision with {object} ({depth:.2} mm deep)", depth = crate::numtext::Num(*depth))]
     #[diagnostic(code(rpl::pendant::collision), help("jog away from {object}"))]
     Collision { object: String, depth: f64 },
 

@@ -79,10 +79,10 @@ pub fn state_text(pendant: &Pendant, refusals: usize) -> String {
     out.push_str(&format!(
         "mode {}, speed {} %, jog {increment}, enable {}, E-STOP {}, power {}\n",
         pendant.mode().label(),
-        pendant.speed(),
+        crate::numtext::Num(pendant.speed()),
         on_off(pendant.enabled()),
         on_off(pendant.estop()),
-        on_off(pendant.power()),
+        on_off(pendant.power())
     ));
     let joints: Vec<String> = controller.joints().iter().map(|&q| fixed(q, 3)).collect();
     out.push_str(&format!("joints  {}\n", joints.join(" ")));

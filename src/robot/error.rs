@@ -77,7 +77,11 @@ pub enum RobotFileError {
     },
 
     /// A joint's lower limit is above its upper limit.
-    #[error("{file}: joint {joint} limits are reversed: min {min} > max {max}")]
+    #[error(
+        "{file}: joint {joint} limits are reversed: min {min} > max {max}",
+        min = crate::numtext::Num(*min),
+        max = crate::numtext::Num(*max)
+    )]
     #[diagnostic(
         code(rpl::robot::limits_reversed),
         help("write the limits as [min, max], the lower bound first")

@@ -377,8 +377,9 @@ impl Ctx<'_> {
                             format!(
                                 "joint {} value {value} is outside its limits [{}, {}]",
                                 i + 1,
-                                joint.limits[0],
-                                joint.limits[1]
+                                crate::numtext::Num(joint.limits[0]),
+                                crate::numtext::Num(joint.limits[1]),
+                                value = crate::numtext::Num(*value)
                             ),
                             v.span(),
                         ));
@@ -634,9 +635,8 @@ impl Ctx<'_> {
                     &format!("gains of the servo of joint {number}"),
                     format!(
                         "the loop is unstable: (B + kd)·kp = {} must exceed J·ki = {} (Routh–Hurwitz)",
-                        (damping + params.kd) * params.kp,
-                        inertia * params.ki
-                    ),
+                        crate::numtext::Num((damping + params.kd) * params.kp),
+                        crate::numtext::Num(inertia * params.ki)),
                     value.span(),
                 ));
             }

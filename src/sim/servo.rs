@@ -78,7 +78,7 @@ pub enum ServoError {
     #[error(
         "the servo of joint {joint} is unstable at a control period of {} s (spectral radius {})",
         crate::numtext::Num(*dt),
-        crate::numtext::Fixed(*radius, 4)
+        crate::numtext::Fixed(*radius, 4),
     )]
     #[diagnostic(
         code(rpl::sim::servo_unstable),
@@ -113,7 +113,7 @@ pub enum ServoError {
     #[error(
         "joint {joint} did not settle within {} of its target in {timeout} s (error {})",
         crate::numtext::Num(*tolerance),
-        crate::numtext::Fixed(*error, 6)
+        crate::numtext::Fixed(*error, 6), timeout = crate::numtext::Num(*timeout),
     )]
     #[diagnostic(
         code(rpl::sim::servo_not_settled),

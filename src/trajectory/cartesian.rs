@@ -503,7 +503,9 @@ fn too_slow(demand: &Demand, slowdown: f64, max_slowdown: f64) -> PlanError {
         joint: demand.worst_joint + 1,
         reason: format!(
             "joint {} would need the motion slowed {slowdown:.0} times (at most {max_slowdown} allowed)",
-            demand.worst_joint + 1
+            demand.worst_joint + 1,
+            slowdown = crate::numtext::Num(slowdown),
+            max_slowdown = crate::numtext::Num(max_slowdown)
         ),
     }
 }

@@ -26,7 +26,7 @@ pub enum PlanError {
         "joint {joint} target {} is outside its limits [{}, {}]",
         Fixed(*value, 3),
         Num(*min),
-        Num(*max)
+        Num(*max),
     )]
     #[diagnostic(
         code(rpl::motion::joint_limit),
@@ -42,10 +42,10 @@ pub enum PlanError {
     /// A sample of a Cartesian path needs a joint outside its range.
     #[error(
         "at {:.1}% of the path joint {joint} would reach {}, outside its limits [{}, {}]",
-        fraction * 100.0,
+        crate::numtext::Num(fraction * 100.0),
         Fixed(*value, 3),
         Num(*min),
-        Num(*max)
+        Num(*max),
     )]
     #[diagnostic(
         code(rpl::motion::path_joint_limit),
@@ -66,7 +66,10 @@ pub enum PlanError {
     /// than the planner allows (a joint flipping or turning back abruptly needs unbounded
     /// acceleration), or the arm's configuration changes continuously on the path, which
     /// happens only across a singular pose (the wrist, elbow or shoulder singularity).
-    #[error("the path crosses a singularity at {:.1}% of its length: {reason}", fraction * 100.0)]
+    #[error(
+        "the path crosses a singularity at {:.1}% of its length: {reason}",
+        crate::numtext::Num(fraction * 100.0)
+    )]
     #[diagnostic(
         code(rpl::motion::singular),
         help(
@@ -83,7 +86,7 @@ pub enum PlanError {
     /// A straight-line or circular path would need another arm configuration part-way.
     #[error(
         "the path needs a configuration change at {:.1}% of its length: {from} to {to}",
-        fraction * 100.0
+        crate::numtext::Num(fraction * 100.0),
     )]
     #[diagnostic(
         code(rpl::motion::configuration_change),
@@ -98,7 +101,10 @@ pub enum PlanError {
     },
 
     /// A pose on the path (or the target) has no inverse-kinematics solution.
-    #[error("the pose at {:.1}% of the path is unreachable: {reason}", fraction * 100.0)]
+    #[error(
+        "the pose at {:.1}% of the path is unreachable: {reason}",
+        crate::numtext::Num(fraction * 100.0)
+    )]
     #[diagnostic(
         code(rpl::motion::unreachable),
         help("keep the path inside the robot's workspace")
@@ -146,7 +152,7 @@ pub enum PlanError {
     /// A motion that would last longer than a motion may ([`super::MAX_MOTION_DURATION`]).
     #[error(
         "the motion would take {} s, more than the {max} s a motion may last",
-        seconds(*duration)
+        seconds(*duration), max = crate::numtext::Num(*max),
     )]
     #[diagnostic(
         code(rpl::motion::too_long),

@@ -361,8 +361,7 @@ impl Engine {
                             RuntimeErrorKind::BadOperand {
                                 what: format!(
                                     "ACCEL {} is not a positive percentage",
-                                    crate::bounds::readable(value)
-                                ),
+                                    crate::bounds::readable(value)),
                                 help: "ACCEL takes positive percentages of the maximum acceleration and deceleration (values below 1 count as 1, above 100 as 100)".into(),
                             },
                             e.span,

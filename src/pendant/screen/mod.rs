@@ -138,7 +138,7 @@ fn title_line(pendant: &Pendant) -> Line<'static> {
             "  robot {}  cell {}  module {file}  t = {:.3} s",
             controller.robot().name,
             controller.cell().name,
-            controller.time()
+            crate::numtext::Num(controller.time())
         )),
     ])
 }

@@ -111,7 +111,7 @@ pub fn draw_status(frame: &mut Frame, area: Rect, pendant: &Pendant) {
             ),
             bold(comp),
             label("  SPEED "),
-            bold(format!("{} %", pendant.speed())),
+            bold(format!("{} %", crate::numtext::Num(pendant.speed()))),
             label("  JOG "),
             bold(increment),
         ]),
