@@ -103,6 +103,71 @@ fn diagnostics_and_tables_print_huge_numbers_in_exponent_form() {
     assert!(longest_digit_run(&text(&out)) < 20, "{}", text(&out));
 }
 
+#[test]
+fn run_and_check_print_huge_operands_in_exponent_form_and_never_panic() {
+    // Each statement gets a huge operand where a message quotes it back: a joint target, a
+    // target position, an array index, a time. `DELAY 1e300` overflowed the tick count (a
+    // panic in a debug build, a delay that ended at once in a release build).
+    let statements = [
+        "MOVE #PPOINT(1e300, 0, 0, 0, 0, 0)",
+        "DRIVE 1, 1e300, 50",
+        "MOVES TRANS(1e300, 0, 0)",
+        "APPRO TRANS(500, 0, 400, 0, 180, 0), 1e300",
+        "DEPARTS -1e300",
+        "MOVEC TRANS(500, 0, 400, 0, 180, 0), TRANS(1e300, 0, 0)",
+        "x[1e300] = 1",
+        "TYPE SQRT(-1e300)",
+        "TYPE $CHR(1e300)",
+        "DELAY 1e300",
+    ];
+    let dir = scratch("operands");
+    let program = dir.join("p.rpl");
+    for statement in statements {
+        fs::write(
+            &program,
+            format!(
+                ".PROGRAM p()\n    MOVE TRANS(500, 0, 400, 0, 180, 0)\n    {statement}\n.END\n"
+            ),
+        )
+        .unwrap();
+        let path = program.to_str().unwrap();
+        for args in [
+            vec!["run", path, "--cell", "empty", "--max-steps", "100000"],
+            vec!["check", path, "--cell", "empty", "--steps", "100000"],
+        ] {
+            let out = rpl(&args);
+            assert!(
+                matches!(out.status.code(), Some(0..=2)),
+                "{statement}: {args:?}: {}",
+                text(&out)
+            );
+            assert!(
+                longest_digit_run(&text(&out)) < 20,
+                "{statement}: {args:?}: {}",
+                text(&out)
+            );
+        }
+    }
+    // The delay is a wait that does not end, not one that ends at once: the step budget.
+    fs::write(
+        &program,
+        ".PROGRAM p()\n    DELAY 1e300\n    TYPE \"after\"\n.END\n",
+    )
+    .unwrap();
+    let out = rpl(&["run", program.to_str().unwrap(), "--max-steps", "1000"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+    assert!(
+        !String::from_utf8_lossy(&out.stdout).contains("after"),
+        "{}",
+        text(&out)
+    );
+    assert!(
+        text(&out).contains("rpl::runtime::step_budget"),
+        "{}",
+        text(&out)
+    );
+}
+
 /// Debug formatting (`{:?}`) prints Rust's view of a value (`Isometry { translation: ... }`,
 /// strings with escapes): no message a user sees may use it. Test modules and assertions
 /// are exempt.
