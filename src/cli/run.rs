@@ -16,10 +16,11 @@ use std::rc::Rc;
 
 use super::{Status, eprint_diagnostic, files};
 use crate::cell::{program_cell_choice, resolve_program_cell};
+use crate::fsutil::StreamingOutput;
 use crate::fsutil::{InputFile, InputKind, OutputFile, read_text};
 use crate::interp::{EngineOptions, Finish, Host, ModuleText, RunOutcome, load_modules};
 use crate::robot::{DEFAULT_ROBOT, load_robot};
-use crate::sim::{EventFile, Pacer, ServoMode, SharedBuffer, TraceFile, TraceSink};
+use crate::sim::{EventFile, Pacer, ServoMode, TraceFile, TraceSink};
 
 /// Steps a run may take before it is stopped as runaway (`rpl::runtime::step_budget`), unless
 /// `--max-steps` says otherwise.
@@ -234,12 +235,22 @@ pub fn run(args: Args) -> Status {
         eprint_diagnostic(&err);
         return Status::BadInput;
     }
-    // The trace and the events are written into memory on the run's thread; the files are
-    // written atomically at the end.
-    let trace_buffer = SharedBuffer::default();
-    let events_buffer = SharedBuffer::default();
-    if args.trace.is_some() {
-        let out = trace_buffer.clone();
+    // The trace and the events are streamed into their files as the run goes (memory stays
+    // one buffer however long the run): a regular file is replaced when the run is over.
+    let mut streams: Vec<(&OutputFile, SharedStream)> = Vec::new();
+    for output in &outputs {
+        match crate::fsutil::stream(output) {
+            Ok(stream) => streams.push((output, SharedStream::new(stream))),
+            Err(err) => return files::report(&err),
+        }
+    }
+    let stream_of = |role: &str| {
+        streams
+            .iter()
+            .find(|(output, _)| output.role == role)
+            .map(|(_, stream)| stream.clone())
+    };
+    if let Some(out) = stream_of("trace") {
         fn boxed(sink: impl TraceSink + 'static) -> Box<dyn TraceSink> {
             Box::new(sink)
         }
@@ -256,10 +267,10 @@ pub fn run(args: Args) -> Status {
             }
         }
     }
-    if args.events.is_some() {
+    if let Some(out) = stream_of("events") {
         engine
             .controller_mut()
-            .set_event_sink(Box::new(EventFile::new(events_buffer.clone())));
+            .set_event_sink(Box::new(EventFile::new(out)));
     }
     if let Err(err) = engine.start(program.as_deref(), Vec::new()) {
         eprint_diagnostic(&err);
@@ -320,13 +331,8 @@ pub fn run(args: Args) -> Status {
     }
     // An output that cannot be written is exit status 2 whatever the program did: the file
     // the user asked for is not there.
-    for output in &outputs {
-        let bytes = if output.role == "trace" {
-            trace_buffer.bytes()
-        } else {
-            events_buffer.bytes()
-        };
-        if let Err(err) = crate::fsutil::write(output, &bytes) {
+    for (_, stream) in streams {
+        if let Some(Err(err)) = stream.take().map(StreamingOutput::finish) {
             status = files::report(&err);
         }
     }
@@ -402,5 +408,37 @@ fn say(to_stderr: bool, text: std::fmt::Arguments) {
         let _ = std::io::stderr().lock().write_fmt(text);
     } else {
         let _ = std::io::stdout().lock().write_fmt(text);
+    }
+}
+
+/// A streamed output shared by the sink that writes it and the command that finishes it
+/// when the run is over.
+#[derive(Clone)]
+struct SharedStream(std::rc::Rc<std::cell::RefCell<Option<StreamingOutput>>>);
+
+impl SharedStream {
+    fn new(stream: StreamingOutput) -> Self {
+        SharedStream(std::rc::Rc::new(std::cell::RefCell::new(Some(stream))))
+    }
+
+    /// The stream, to finish it (the sink's later writes fail).
+    fn take(&self) -> Option<StreamingOutput> {
+        self.0.borrow_mut().take()
+    }
+}
+
+impl std::io::Write for SharedStream {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self.0.borrow_mut().as_mut() {
+            Some(stream) => stream.write(buf),
+            None => Err(std::io::Error::other("the output is already finished")),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self.0.borrow_mut().as_mut() {
+            Some(stream) => stream.flush(),
+            None => Ok(()),
+        }
     }
 }

@@ -18,17 +18,21 @@
 //!   (the same device and inode, or the same resolved path for files that do not exist yet;
 //!   character devices may be shared);
 //! - [`write_together`] replaces several files as one (a golden trace and its events);
+//! - [`stream`] writes an output as it is produced (`rpl run`'s trace and events), with the
+//!   same rules: a regular file is replaced only when the stream is finished;
 //! - temporary files that a killed writer left next to a target (ours by name, of a process
 //!   that no longer runs) are removed by the next write of that target.
 
 mod error;
 mod input;
 mod resolve;
+mod stream;
 mod write;
 
 pub use error::FileError;
 pub use input::{DATA_LIMIT, InputKind, LINE_LIMIT, Lines, SOURCE_LIMIT, read_text, text_of};
 pub use resolve::{Destination, InputFile, OutputFile, check_outputs, check_rewritable, resolve};
+pub use stream::{StreamingOutput, stream};
 pub use write::{write, write_together, write_with};
 
 use std::io::{self, Write};

@@ -107,7 +107,7 @@ pub fn write_together(files: &[(&OutputFile, &[u8])]) -> Result<(), FileError> {
     commit_all(prepared, &mut committed, &mut rename_file)
 }
 
-fn failed(output: &OutputFile, err: &io::Error, detail: &str) -> FileError {
+pub(super) fn failed(output: &OutputFile, err: &io::Error, detail: &str) -> FileError {
     FileError::WriteFailed {
         role: output.role,
         path: output.shown(),
@@ -149,7 +149,7 @@ enum Commit {
 
 /// A temporary file holding an output's new bytes, ready to commit.
 #[derive(Debug)]
-struct Prepared<'a> {
+pub(super) struct Prepared<'a> {
     output: &'a OutputFile,
     target: PathBuf,
     temp: PathBuf,
@@ -194,22 +194,54 @@ fn prepare<'a, F>(
 where
     F: FnOnce(&mut dyn Write) -> io::Result<()>,
 {
+    let (file, temp) = open_temporary(output, target, existing)?;
+    let mut out = BufWriter::new(file);
+    let filled = fill(&mut out).and_then(|()| out.into_inner().map_err(|e| e.into_error()));
+    match filled {
+        Ok(file) => seal(output, target, temp, file, existing, keep_copy),
+        Err(err) => {
+            let _ = fs::remove_file(&temp);
+            Err(failed(output, &err, "the file is unchanged"))
+        }
+    }
+}
+
+/// Opens a fresh temporary file next to `target` for its new bytes (owner-only while it is
+/// written when the target exists); removes stale temporary files of the same target first.
+pub(super) fn open_temporary(
+    output: &OutputFile,
+    target: &Path,
+    existing: Option<&fs::Metadata>,
+) -> Result<(File, PathBuf), FileError> {
     remove_stale_temporaries(target);
     let temp = sibling_name(target, "tmp");
+    let mut options = OpenOptions::new();
+    options.write(true).create_new(true);
+    #[cfg(unix)]
+    if existing.is_some() {
+        // Owner-only until the target's own permissions are set in `seal`, so that nobody
+        // opens the new bytes through a laxer mode meanwhile.
+        use std::os::unix::fs::OpenOptionsExt;
+        options.mode(0o600);
+    }
+    match options.open(&temp) {
+        Ok(file) => Ok((file, temp)),
+        Err(err) => Err(failed(output, &err, "the file is unchanged")),
+    }
+}
+
+/// Finishes a temporary file holding all of an output's new bytes: the target's permissions
+/// and owner, synced, and (in place, or when several files are committed together) a copy of
+/// the target's old bytes. Removes the temporary file on failure.
+pub(super) fn seal<'a>(
+    output: &'a OutputFile,
+    target: &Path,
+    temp: PathBuf,
+    file: File,
+    existing: Option<&fs::Metadata>,
+    keep_copy: bool,
+) -> Result<Prepared<'a>, FileError> {
     let result = (|| {
-        let mut options = OpenOptions::new();
-        options.write(true).create_new(true);
-        #[cfg(unix)]
-        if existing.is_some() {
-            // Owner-only until the target's own permissions are set below, so that nobody
-            // opens the new bytes through a laxer mode meanwhile.
-            use std::os::unix::fs::OpenOptionsExt;
-            options.mode(0o600);
-        }
-        let file = options.open(&temp)?;
-        let mut out = BufWriter::new(file);
-        fill(&mut out)?;
-        let file = out.into_inner().map_err(|e| e.into_error())?;
         if let Some(meta) = existing {
             file.set_permissions(meta.permissions())?;
             keep_owner(&file, meta);
@@ -299,7 +331,7 @@ fn overwrite_in_place(from: &Path, target: &Path) -> io::Result<()> {
 }
 
 /// The rename of a commit; a parameter so that a test can make one fail.
-fn rename_file(from: &Path, to: &Path) -> io::Result<()> {
+pub(super) fn rename_file(from: &Path, to: &Path) -> io::Result<()> {
     // Never rename over anything but a regular file: the destination was checked when the
     // output was resolved, and is checked again here, so that a device node or FIFO put there
     // since is not replaced.
@@ -316,7 +348,7 @@ fn rename_file(from: &Path, to: &Path) -> io::Result<()> {
 
 /// Commits every prepared file in order; when one fails, the ones already committed get
 /// their old bytes back and the rest are discarded.
-fn commit_all<'a>(
+pub(super) fn commit_all<'a>(
     prepared: Vec<Prepared<'a>>,
     committed: &mut Vec<Prepared<'a>>,
     rename: &mut dyn FnMut(&Path, &Path) -> io::Result<()>,
