@@ -112,3 +112,82 @@ fn fmt_renders_the_first_hundred() {
         "{report}"
     );
 }
+
+/// `(code, message)` of every diagnostic of a `rpl check --format json` report.
+fn check_diagnostics(output: &Output) -> Vec<(String, String)> {
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).expect("a JSON report");
+    report["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| {
+            (
+                d["code"].as_str().unwrap().to_string(),
+                d["message"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_dry_run_problem_repeated_by_a_loop_is_reported_once_with_its_count() {
+    let dir = std::env::temp_dir().join(format!("rpl-many-errors-{}-loop", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    // Each pass of the loop fails at the same MOVE: 100,000 steps are 25,000 passes (4 steps
+    // each: WHILE, MOVE, assignment, END), and each pass used to be one more diagnostic.
+    let endless = dir.join("endless.rpl");
+    fs::write(
+        &endless,
+        ".PROGRAM main()\n    WHILE TRUE DO\n        MOVE TRANS(5000, 0, 0, 0, 180, 0)\n        x = 1\n    END\n.END\n",
+    )
+    .unwrap();
+    let out = rpl(
+        &[
+            "check",
+            endless.to_str().unwrap(),
+            "--steps",
+            "100000",
+            "--format",
+            "json",
+        ],
+        "",
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+    let found = check_diagnostics(&out);
+    let reach: Vec<&(String, String)> = found
+        .iter()
+        .filter(|(code, _)| code == "rpl::dryrun::out_of_reach")
+        .collect();
+    assert_eq!(reach.len(), 1, "{found:?}");
+    assert!(
+        reach[0].1.ends_with("(and 24999 more times)"),
+        "{}",
+        reach[0].1
+    );
+    assert!(found.iter().any(|(code, _)| code == "rpl::dryrun::no_end"));
+    // Different targets at one line: the first ten listed, the rest counted on the tenth.
+    let targets = dir.join("targets.rpl");
+    fs::write(
+        &targets,
+        ".PROGRAM main()\n    FOR i = 1 TO 50\n        MOVE TRANS(5000 + i, 0, 0, 0, 180, 0)\n    END\n.END\n",
+    )
+    .unwrap();
+    let out = rpl(
+        &["check", targets.to_str().unwrap(), "--format", "json"],
+        "",
+    );
+    let found = check_diagnostics(&out);
+    assert_eq!(found.len(), 10, "{found:?}");
+    assert!(
+        found[0].1.starts_with("the target (5001.0, 0.0, 0.0)"),
+        "{found:?}"
+    );
+    assert!(
+        found[9]
+            .1
+            .ends_with("(40 more like it at this line not listed)"),
+        "{found:?}"
+    );
+    let _ = fs::remove_dir_all(&dir);
+}

@@ -111,6 +111,7 @@ pub fn run(
         options: options.clone(),
         statements,
         primary,
+        seen: Default::default(),
     };
     if let Err(err) = engine.start(options.program.as_deref(), Vec::new()) {
         let problem = driver.runtime_problem(&err, 0.0);
@@ -122,6 +123,23 @@ pub fn run(
     }
     driver.run(&mut engine);
     driver.report
+}
+
+/// Distinct problems of one code at one span that are listed (a loop over many unreachable
+/// targets at one MOVE); more are counted on the last one.
+const DISTINCT_PER_SPAN: usize = 10;
+
+/// A listed problem and how many times it came again.
+#[derive(Debug)]
+struct Repeats {
+    /// Into `report.problems`.
+    index: usize,
+    /// Its message as first reported (a repeat has the same).
+    message: String,
+    /// The same problem again.
+    again: u64,
+    /// Other problems of its code at its span beyond [`DISTINCT_PER_SPAN`].
+    others: u64,
 }
 
 struct Driver {
@@ -139,9 +157,51 @@ struct Driver {
     /// The dry-run module's programs (lower case) when other modules are loaded beside it;
     /// empty when it is alone.
     primary: BTreeSet<String>,
+    /// Problems reported so far, by code and span.
+    seen: std::collections::HashMap<(String, Span), Vec<Repeats>>,
 }
 
 impl Driver {
+    /// Reports `problem`, or counts it when it was reported already (same code, span and
+    /// message) or when its span has [`DISTINCT_PER_SPAN`] problems of its code already: a
+    /// loop failing on each pass gave a problem per pass before (1.7 million in 72 s for one
+    /// line).
+    fn report_problem(&mut self, problem: Problem) {
+        let at = self
+            .seen
+            .entry((problem.code.clone(), problem.span))
+            .or_default();
+        if let Some(same) = at.iter_mut().find(|r| r.message == problem.message) {
+            same.again += 1;
+        } else if at.len() >= DISTINCT_PER_SPAN {
+            at.last_mut().expect("a full list").others += 1;
+        } else {
+            at.push(Repeats {
+                index: self.report.problems.len(),
+                message: problem.message.clone(),
+                again: 0,
+                others: 0,
+            });
+            self.report.problems.push(problem);
+        }
+    }
+
+    /// Says on each repeated problem how many times it came again.
+    fn note_repeats(&mut self) {
+        let plural = |n: u64| if n == 1 { "" } else { "s" };
+        for repeats in self.seen.values().flatten() {
+            let message = &mut self.report.problems[repeats.index].message;
+            if repeats.again > 0 {
+                let again = repeats.again;
+                message.push_str(&format!(" (and {again} more time{})", plural(again)));
+            }
+            if repeats.others > 0 {
+                let others = repeats.others;
+                message.push_str(&format!(" ({others} more like it at this line not listed)"));
+            }
+        }
+    }
+
     fn run(&mut self, engine: &mut Engine) {
         let mut host = BufferHost::with_inputs(self.options.prompt_answers.clone());
         let mut grips = Vec::new();
@@ -232,7 +292,7 @@ impl Driver {
                 StepOutcome::Error(err) => {
                     let t = engine.controller().time();
                     let problem = self.runtime_problem(&err, t);
-                    self.report.problems.push(problem);
+                    self.report_problem(problem);
                     if let Some(index) = self.current_motion {
                         self.report.motions[index].clean = false;
                     }
@@ -377,7 +437,7 @@ impl Driver {
                         help,
                         Some(c.time()),
                     );
-                    self.report.problems.push(problem);
+                    self.report_problem(problem);
                 }
             }
             DryRunRecord::MotionRefused {
@@ -417,7 +477,7 @@ impl Driver {
                     Some(help) => format!("{help}\n{after}"),
                     None => after.to_string(),
                 });
-                self.report.problems.push(problem);
+                self.report_problem(problem);
             }
             DryRunRecord::Collision { error, t } => {
                 if let RuntimeErrorKind::Collision { object, .. } = &*error.kind
@@ -444,7 +504,7 @@ impl Driver {
                         depth = crate::numtext::Num(*depth)
                     );
                 }
-                self.report.problems.push(problem);
+                self.report_problem(problem);
             }
         }
     }
@@ -482,7 +542,7 @@ impl Driver {
             span,
             line,
         );
-        self.report.problems.push(problem);
+        self.report_problem(problem);
         self.report.ending = Ending::Budget;
     }
 
@@ -536,7 +596,7 @@ impl Driver {
                     Some(t),
                 ),
             };
-            self.report.problems.push(problem);
+            self.report_problem(problem);
         }
         for episode in self.collider.episodes().to_vec() {
             let who = match episode.part {
@@ -572,7 +632,7 @@ impl Driver {
                 calls,
                 t: Some(episode.t),
             };
-            self.report.problems.push(problem);
+            self.report_problem(problem);
         }
         // Cartesian motions passing near a singularity.
         for (index, motion) in self.report.motions.clone().iter().enumerate() {
@@ -593,7 +653,7 @@ impl Driver {
                     "joints turn fast near a singular pose: move the path away from it (stretched arm, aligned wrist axes)",
                     Some(t),
                 );
-                self.report.problems.push(problem);
+                self.report_problem(problem);
             }
         }
         for (program, range, span) in self.statements.uncovered(&self.executed) {
@@ -604,6 +664,7 @@ impl Driver {
                     program, range, span,
                 ));
         }
+        self.note_repeats();
         // In the order they happened; coverage (no time) last, in line order.
         self.report.problems.sort_by(|a, b| {
             let ta = a.t.unwrap_or(f64::INFINITY);
