@@ -346,3 +346,24 @@ fn configs_all_reports_which_configuration_sets_run_clean() {
         "{stdout}"
     );
 }
+
+#[test]
+fn a_file_that_cannot_be_read_is_not_counted_as_checked() {
+    // "1 file checked: 0 errors" said a missing file was clean (the exit status 2 was right).
+    let missing = format!("{}/no/such/file.rpl", root());
+    let (code, stdout, stderr) = rpl(&["check", &missing], None);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert_eq!(
+        stdout.trim_end(),
+        "rpl check: 0 files checked: 0 errors, 0 warnings (1 file not checked: could not be read or loaded)"
+    );
+    assert!(stderr.contains("rpl::file::unreadable"), "{stderr}");
+    let (code, stdout, _) = rpl(&["check", &program("never_executed.rpl"), &missing], None);
+    assert_eq!(code, 2);
+    assert!(
+        stdout.contains(
+            "rpl check: 1 file checked: 0 errors, 2 warnings (1 file not checked: could not be read or loaded)"
+        ),
+        "{stdout}"
+    );
+}

@@ -150,6 +150,29 @@ fn events_are_read_for_markers() {
 }
 
 #[test]
+fn an_events_file_that_is_not_events_is_refused_with_its_line() {
+    // The trace given as the events file was read as "no events" and the plot drawn.
+    let (trace, events) = example("io");
+    let csv = std::fs::read_to_string(programs_dir().join("io.golden.csv")).unwrap();
+    let err = PlotData::new(&trace, Some(&csv)).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "line 1 of the events file is not an event: it is not a JSON object"
+    );
+    // One broken line among good ones: its number.
+    let mut lines: Vec<&str> = events.lines().collect();
+    lines.insert(2, r#"{"kind":"signal"}"#);
+    let err = PlotData::new(&trace, Some(&lines.join("\n"))).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "line 3 of the events file is not an event: it has no time `t`"
+    );
+    // Blank lines are no events.
+    let spaced = events.replace('\n', "\n\n");
+    assert!(PlotData::new(&trace, Some(&spaced)).is_ok());
+}
+
+#[test]
 fn cli_writes_svg_and_png_with_a_comparison() {
     let dir = scratch("cli");
     let square = programs_dir().join("square.golden.csv");

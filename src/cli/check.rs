@@ -341,15 +341,6 @@ fn check_file(
         result.source = source.clone();
         return result;
     }
-    // A file with syntax errors is dry-run as `rpl run` loads it (V+'s LOAD): its programs
-    // with errors are not executable, a second definition is not loaded. The syntax errors
-    // still fail the check.
-    if parse.has_errors() {
-        result.notes.push(
-            "dry run of what `rpl run` loads (as V+'s LOAD): a program with a syntax error is not executable, a second definition is not loaded"
-                .into(),
-        );
-    }
     let module = &parse.module;
     let programs: Vec<String> = module
         .items
@@ -393,6 +384,15 @@ fn check_file(
         }
     };
     result.notes.extend(choice.ignored_flag_note());
+    // A file with syntax errors is dry-run as `rpl run` loads it (V+'s LOAD): its programs
+    // with errors are not executable, a second definition is not loaded. The syntax errors
+    // still fail the check.
+    if parse.has_errors() {
+        result.notes.push(
+            "dry run of what `rpl run` loads (as V+'s LOAD): a program with a syntax error is not executable, a second definition is not loaded"
+                .into(),
+        );
+    }
     result.cell = choice.to_string();
     result.stage = "dry run";
     // The other files' modules share the program memory, as `rpl run a.v2 b.v2` loads them.

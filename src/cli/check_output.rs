@@ -611,10 +611,21 @@ pub fn human(results: &[FileResult]) -> (String, String) {
             );
         }
     }
+    let unread = results.iter().filter(|r| r.bad_input.is_some()).count();
+    let not_read = if unread > 0 {
+        // A file that could not be read (or whose robot or cell did not load) was not
+        // checked: "1 file checked: 0 errors" said it was clean.
+        format!(
+            " ({} not checked: could not be read or loaded)",
+            plural(unread, "file")
+        )
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         summary,
-        "rpl check: {} checked: {}, {}",
-        plural(results.len(), "file"),
+        "rpl check: {} checked: {}, {}{not_read}",
+        plural(results.len() - unread, "file"),
         plural(errors, "error"),
         plural(warnings, "warning")
     );

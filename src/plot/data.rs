@@ -89,7 +89,7 @@ impl PlotData {
             .iter()
             .map(|q| shown_all(second_derivative(&time, q)))
             .collect();
-        let mut events = events.map(parse_events).unwrap_or_default();
+        let mut events = events.map(parse_events).transpose()?.unwrap_or_default();
         for event in &mut events {
             event.time = shown(event.time);
         }
@@ -153,38 +153,56 @@ pub fn second_derivative(time: &[f64], values: &[f64]) -> Vec<f64> {
 
 /// Grip, signal, contact and error events of an events file; lines that are not events are
 /// left out.
-fn parse_events(text: &str) -> Vec<Marker> {
-    text.lines()
-        .filter_map(|line| serde_json::from_str::<serde_json::Value>(line).ok())
-        .filter_map(|event| {
-            let time = event.get("t")?.as_f64()?;
-            let kind = event.get("kind")?.as_str()?.to_string();
-            if !MARKED_KINDS.contains(&kind.as_str()) {
-                return None;
-            }
-            let label = match kind.as_str() {
-                "grip" => format!(
-                    "grip {}",
-                    event.get("opening").and_then(|v| v.as_f64()).unwrap_or(0.0)
-                ),
-                "signal" => format!(
-                    "signal {} {}",
-                    event.get("signal").and_then(|v| v.as_i64()).unwrap_or(0),
-                    if event.get("on").and_then(|v| v.as_bool()) == Some(true) {
-                        "on"
-                    } else {
-                        "off"
-                    }
-                ),
-                "contact" => format!(
-                    "contact {}",
-                    event.get("object").and_then(|v| v.as_str()).unwrap_or("?")
-                ),
-                _ => kind.clone(),
-            };
-            Some(Marker { time, kind, label })
-        })
-        .collect()
+/// The markers of an events file: every non-blank line an event object with a time `t` and a
+/// `kind` (kinds that are not marked are skipped); anything else is refused, so that a trace
+/// given as the events file is not read as "no events".
+fn parse_events(text: &str) -> Result<Vec<Marker>, PlotError> {
+    let mut markers = Vec::new();
+    for (index, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let bad = |reason: &str| PlotError::Events {
+            line: index + 1,
+            reason: reason.to_string(),
+        };
+        let event: serde_json::Value =
+            serde_json::from_str(line).map_err(|_| bad("it is not a JSON object"))?;
+        let time = event
+            .get("t")
+            .and_then(serde_json::Value::as_f64)
+            .ok_or_else(|| bad("it has no time `t`"))?;
+        let kind = event
+            .get("kind")
+            .and_then(serde_json::Value::as_str)
+            .ok_or_else(|| bad("it has no `kind`"))?
+            .to_string();
+        if !MARKED_KINDS.contains(&kind.as_str()) {
+            continue;
+        }
+        let label = match kind.as_str() {
+            "grip" => format!(
+                "grip {}",
+                crate::numtext::Num(event.get("opening").and_then(|v| v.as_f64()).unwrap_or(0.0))
+            ),
+            "signal" => format!(
+                "signal {} {}",
+                event.get("signal").and_then(|v| v.as_i64()).unwrap_or(0),
+                if event.get("on").and_then(|v| v.as_bool()) == Some(true) {
+                    "on"
+                } else {
+                    "off"
+                }
+            ),
+            "contact" => format!(
+                "contact {}",
+                event.get("object").and_then(|v| v.as_str()).unwrap_or("?")
+            ),
+            _ => kind.clone(),
+        };
+        markers.push(Marker { time, kind, label });
+    }
+    Ok(markers)
 }
 
 #[cfg(test)]

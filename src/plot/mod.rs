@@ -62,6 +62,20 @@ pub enum PlotError {
     #[error("the compared traces have different joints: {first} and {second}")]
     #[diagnostic(code(rpl::plot::compare), help("compare traces of the same robot"))]
     Compare { first: String, second: String },
+    /// A line of the events file is not an event of `rpl run --events`.
+    #[error("line {line} of the events file is not an event: {reason}")]
+    #[diagnostic(
+        code(rpl::plot::events),
+        help(
+            "give --events the JSON Lines file of `rpl run --events E.jsonl` (one object with `t` and `kind` per line), not the trace"
+        )
+    )]
+    Events {
+        /// 1-based line.
+        line: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// Drawing or encoding failed.
     #[error("cannot draw the plot: {reason}")]
     #[diagnostic(code(rpl::plot::draw), help("check the picture size"))]
