@@ -229,7 +229,7 @@ mod tests {
         let events = "{\"t\":0.5,\"kind\":\"signal\",\"line\":3,\"signal\":2,\"on\":true}\n\
                       {\"t\":0.6,\"kind\":\"type\",\"line\":4,\"text\":\"hi\"}\n\
                       {\"t\":0.7,\"kind\":\"grip\",\"line\":5,\"opening\":0.0,\"held\":true}\n";
-        let markers = parse_events(events);
+        let markers = parse_events(events).unwrap();
         assert_eq!(markers.len(), 2);
         assert_eq!(markers[0].label, "signal 2 on");
         assert_eq!(
