@@ -163,6 +163,9 @@ fn rule_description(code: &str) -> String {
         "rpl::dryrun::part_dropped" => "a part is let go above its support and falls",
         "rpl::dryrun::no_end" => "the program does not end within the step budget",
         "rpl::dryrun::never_executed" => "statements the dry run never executed",
+        "rpl::dryrun::waits_for_nothing" => {
+            "a WAIT.EVENT with neither a mask nor a timeout, which does not wait"
+        }
         "rpl::dryrun::not_robust" => "a motion fails with the tool or base frame slightly off",
         "rpl::dryrun::no_program" => "the program to check is not in the file",
         _ => "",

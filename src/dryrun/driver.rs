@@ -479,6 +479,12 @@ impl Driver {
                 });
                 self.report_problem(problem);
             }
+            DryRunRecord::Advice(advice) => {
+                let mut problem = self.runtime_problem(&advice.error, advice.t);
+                problem.code = advice.code.into();
+                problem.severity = Severity::Warning;
+                self.report_problem(problem);
+            }
             DryRunRecord::Collision { error, t } => {
                 if let RuntimeErrorKind::Collision { object, .. } = &*error.kind
                     && self.collider.held_part_hits(object)

@@ -70,6 +70,8 @@ pub enum DryRunRecord {
         /// The calls that led there, outermost first.
         calls: Vec<CallSite>,
     },
+    /// A statement that does what V+ does but likely not what was meant (a warning).
+    Advice(DryRunAdvice),
     /// The gripper or the held part went into an object (`rpl::runtime::collision`), at the
     /// statement of the motion in progress.
     Collision {
@@ -78,6 +80,17 @@ pub enum DryRunRecord {
         /// Simulated time, s.
         t: f64,
     },
+}
+
+/// Worth a warning in the dry run, and nothing at all in a run (V+ does it without a word).
+#[derive(Debug, Clone)]
+pub struct DryRunAdvice {
+    /// The dry run's code (`rpl::dryrun::*`).
+    pub code: &'static str,
+    /// What happened and what to do (message and help), located with its call chain.
+    pub error: RuntimeError,
+    /// Simulated time, s.
+    pub t: f64,
 }
 
 /// The engine's dry-run state.
@@ -249,6 +262,26 @@ impl Engine {
             state.records.push(DryRunRecord::Collision { error, t });
         }
         result
+    }
+
+    /// In dry-run mode, records a warning `code` with `kind`'s message and help at `span`;
+    /// outside it, nothing.
+    pub(crate) fn dry_run_advice(
+        &mut self,
+        code: &'static str,
+        kind: RuntimeErrorKind,
+        span: Span,
+    ) {
+        if self.dry_run.is_none() {
+            return;
+        }
+        let error = self.locate(RuntimeError::new(kind, span));
+        let t = self.controller.time();
+        if let Some(state) = &mut self.dry_run {
+            state
+                .records
+                .push(DryRunRecord::Advice(DryRunAdvice { code, error, t }));
+        }
     }
 
     /// The joints of the motion's target, where it is reachable within the limits.

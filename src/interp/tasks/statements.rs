@@ -85,7 +85,7 @@ impl Engine {
                 }
             }
             SystemStmt::WaitEvent { mask, timeout } => {
-                self.wait_event(mask.as_ref(), timeout.as_ref())
+                self.wait_event(mask.as_ref(), timeout.as_ref(), span)
             }
             SystemStmt::Release { task } => {
                 // Let the other tasks run now: this one has used its share of the slice.
@@ -272,6 +272,7 @@ impl Engine {
         &mut self,
         mask: Option<&Expr>,
         timeout: Option<&Expr>,
+        span: Span,
     ) -> Result<Flow, RuntimeError> {
         let mask = match mask {
             Some(expr) => self.whole(expr, "WAIT.EVENT mask")?,
@@ -287,6 +288,16 @@ impl Engine {
             self.controller.ticks().saturating_add(periods)
         });
         if !for_event && until_tick.is_none() {
+            // V+: "If both mask and timeout are zero or omitted, this instruction does
+            // nothing" — a loop around it spins; the dry run says so.
+            self.dry_run_advice(
+                "rpl::dryrun::waits_for_nothing",
+                RuntimeErrorKind::BadOperand {
+                    what: "WAIT.EVENT with no mask and no timeout does nothing: the program does not wait".into(),
+                    help: "give the mask 1 to wait for SET.EVENT or an I/O completion, or a timeout in seconds (WAIT.EVENT , 0.5)".into(),
+                },
+                span,
+            );
             return Ok(Flow::Next);
         }
         if for_event && self.tasks[self.current_task].info.event {
