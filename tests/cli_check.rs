@@ -57,7 +57,8 @@ fn errors_fail_the_check_warnings_do_not() {
         "{stdout}"
     );
     assert!(
-        stdout.contains("main: cycle time 1.604 s, 5 motions"),
+        // Five motion statements, three of them refused: two ran (as `rpl run` counts).
+        stdout.contains("main: cycle time 1.604 s, 2 motions (3 refused)"),
         "{stdout}"
     );
 }
@@ -122,7 +123,9 @@ fn json_has_one_object_per_problem_and_each_program_s_report() {
     );
     let report = &document["files"][0]["programs"][0];
     assert_eq!(report["program"], "main");
-    assert_eq!(report["motions"], 2);
+    // Two motions: the first ran, the one in `far` was refused.
+    assert_eq!(report["motions"], 1);
+    assert_eq!(report["refused_motions"], 1);
     assert!(report["cycle_time"].as_f64().unwrap() > 0.0);
     assert!(report["tool_path"].as_f64().unwrap() > 0.0);
     assert!(report["joint_margin"]["joint"].as_u64().is_some());

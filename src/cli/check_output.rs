@@ -457,8 +457,13 @@ fn plural(count: usize, what: &str) -> String {
 
 /// One program's report as a line of text.
 pub fn program_summary(report: &ProgramReport) -> String {
+    let refused = if report.refused_motions > 0 {
+        format!(" ({} refused)", report.refused_motions)
+    } else {
+        String::new()
+    };
     let mut text = format!(
-        "{}: cycle time {:.3} s, {}, tool path {:.1} mm",
+        "{}: cycle time {:.3} s, {}{refused}, tool path {:.1} mm",
         report.program,
         crate::numtext::Num(report.cycle_time),
         plural(report.motion_count as usize, "motion"),
@@ -649,6 +654,7 @@ pub fn program_json(report: &ProgramReport) -> Value {
         "warnings": report.warnings(),
         "cycle_time": report.cycle_time,
         "motions": report.motion_count,
+        "refused_motions": report.refused_motions,
         "tool_path": report.path_length,
         "steps": report.steps,
         "joint_margin": report.joint_margin.as_ref().map(margin_json),

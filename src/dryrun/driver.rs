@@ -94,6 +94,7 @@ pub fn run(
             problems: Vec::new(),
             cycle_time: 0.0,
             motion_count: 0,
+            refused_motions: 0,
             path_length: 0.0,
             joint_margin: None,
             manipulability: None,
@@ -447,6 +448,7 @@ impl Driver {
                 config,
                 placement,
             } => {
+                self.report.refused_motions += 1;
                 self.report.motions.push(MotionRecord {
                     line: error.line,
                     span: error.span,
@@ -556,7 +558,7 @@ impl Driver {
         let c = engine.controller();
         self.report.cycle_time = c.time();
         self.report.path_length = c.path_length();
-        self.report.motion_count = self.report.motions.len() as u64;
+        self.report.motion_count = self.report.motions.len() as u64 - self.report.refused_motions;
         self.report.steps = engine.steps();
         for finding in grips {
             let problem = match finding {

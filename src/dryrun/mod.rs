@@ -165,8 +165,10 @@ pub struct ProgramReport {
     pub problems: Vec<Problem>,
     /// Simulated time from the start to the end, s.
     pub cycle_time: f64,
-    /// Motions started (refused ones included: the dry run puts the arm at their target).
+    /// Motions that ran, as `rpl run` counts them (refused ones are in `refused_motions`).
     pub motion_count: u64,
+    /// Motions the planner refused (the dry run put the arm at their target, or left it).
+    pub refused_motions: u64,
     /// Length of the tool point's path, mm.
     pub path_length: f64,
     /// The smallest joint-limit margin along the path.

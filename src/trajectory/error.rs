@@ -101,10 +101,7 @@ pub enum PlanError {
     },
 
     /// A pose on the path (or the target) has no inverse-kinematics solution.
-    #[error(
-        "the pose at {:.1}% of the path is unreachable: {reason}",
-        crate::numtext::Num(fraction * 100.0)
-    )]
+    #[error("{}", unreachable_message(*fraction, reason))]
     #[diagnostic(
         code(rpl::motion::unreachable),
         help("keep the path inside the robot's workspace")
@@ -192,5 +189,20 @@ fn seconds(duration: f64) -> String {
         format!("{duration}", duration = crate::numtext::Fixed(duration, 3))
     } else {
         crate::bounds::readable(duration)
+    }
+}
+
+/// The target (a joint move's, or the end of a path) or the pose part-way along a path that
+/// has no solution: "of the path" said of a joint move's target read as if it had one.
+fn unreachable_message(fraction: f64, reason: &str) -> String {
+    // The kinematics' reasons start "target out of reach: ...", of the pose it was given.
+    let reason = reason.strip_prefix("target ").unwrap_or(reason);
+    if fraction >= 1.0 {
+        format!("the target is unreachable: {reason}")
+    } else {
+        format!(
+            "the pose at {:.1}% of the path is unreachable: {reason}",
+            crate::numtext::Num(fraction * 100.0)
+        )
     }
 }
