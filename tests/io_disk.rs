@@ -202,3 +202,62 @@ fn a_changed_program_is_caught_by_its_replay() {
     assert_eq!(err.code_str(), "rpl::io::replay_diverged");
     assert!(err.to_string().contains("Line 9"), "{err}");
 }
+
+#[test]
+fn a_program_cannot_write_over_the_commands_own_files() {
+    // The sandbox is the program's own directory, and the trace goes there too: FOPENW of
+    // the trace's name would be replaced by the trace when the run ends (or replace it), and
+    // FOPENA or FDELETE of the module would change the program being run.
+    let dir = sandbox("own-files");
+    let program = dir.join("own.v2");
+    std::fs::write(
+        &program,
+        ".PROGRAM own()\n\
+         \x20   AUTO dlun\n\
+         \x20   ATTACH (dlun, 4) \"DISK\"\n\
+         \x20   FOPENW (dlun) \"trace.csv\"\n\
+         \x20   TYPE \"trace \", IOSTAT(dlun)\n\
+         \x20   FOPENA (dlun) \"own.v2\"\n\
+         \x20   TYPE \"module \", IOSTAT(dlun)\n\
+         \x20   FDELETE (dlun) \"own.v2\"\n\
+         \x20   TYPE \"delete \", IOSTAT(dlun)\n\
+         \x20   FOPENR (dlun) \"own.v2\"\n\
+         \x20   TYPE \"read \", IOSTAT(dlun)\n\
+         \x20   FCLOSE (dlun)\n\
+         \x20   FOPENW (dlun) \"other.txt\"\n\
+         \x20   WRITE (dlun) \"mine\"\n\
+         \x20   FCLOSE (dlun)\n\
+         \x20   TYPE \"other \", IOSTAT(dlun)\n\
+         \x20   DETACH (dlun)\n\
+         .END\n",
+    )
+    .unwrap();
+    let source = std::fs::read_to_string(&program).unwrap();
+    let trace = dir.join("trace.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rpl"))
+        .args(["run", program.to_str().unwrap(), "--cell", "empty"])
+        .args(["--disk", dir.to_str().unwrap()])
+        .args(["--trace", trace.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        stdout.lines().take(5).collect::<Vec<_>>(),
+        [
+            "trace -530",
+            "module -530",
+            "delete -530",
+            "read 1",
+            "other 1"
+        ],
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The module is untouched, the trace is the run's, the program's own file is written.
+    assert_eq!(std::fs::read_to_string(&program).unwrap(), source);
+    assert!(std::fs::read_to_string(&trace).unwrap().starts_with("t,"));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("other.txt")).unwrap(),
+        "mine\r\n"
+    );
+}

@@ -201,6 +201,18 @@ pub fn run(args: Args) -> Status {
     engine.controller_mut().set_cell(cell);
     let mut io_options = args.io.options(files.first().map(PathBuf::as_path));
     io_options.record = args.record_io.is_some();
+    // The program's disk files must not be the command's own: its FOPENW of `trace.csv` in
+    // the sandbox would be replaced by the trace at the end, or replace a module.
+    io_options.protected = inputs
+        .iter()
+        .map(|input| input.path.clone())
+        .chain(
+            every_output
+                .iter()
+                .filter(|output| !output.is_stdout())
+                .map(|output| output.path.clone()),
+        )
+        .collect();
     if let Some(path) = &args.replay_io {
         let text = match read_text(path, "I/O record", InputKind::Data) {
             Ok(text) => text,

@@ -31,7 +31,10 @@ mod write;
 
 pub use error::FileError;
 pub use input::{DATA_LIMIT, InputKind, LINE_LIMIT, Lines, SOURCE_LIMIT, read_text, text_of};
-pub use resolve::{Destination, InputFile, OutputFile, check_outputs, check_rewritable, resolve};
+pub use resolve::{
+    Destination, Identity, InputFile, OutputFile, check_outputs, check_rewritable, identity_of,
+    resolve,
+};
 pub use stream::{StreamingOutput, stream};
 pub use write::{write, write_together, write_with};
 

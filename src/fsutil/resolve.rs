@@ -307,7 +307,7 @@ fn process_may_write(_path: &Path) -> bool {
 /// compare equal), else the resolved absolute path; `None` for a character device, which any
 /// number of outputs may share (`/dev/null`).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) enum Identity {
+pub enum Identity {
     Stdout,
     #[cfg(unix)]
     Node {
@@ -346,6 +346,12 @@ pub(crate) fn identity(path: &Path, stdout: bool) -> Option<Identity> {
             Some(Identity::Path(directory.join(name)))
         }
     }
+}
+
+/// Which file `path` names, comparable with `==` (device and inode, or the resolved path of a
+/// file not there yet); `None` for a character device or a path that cannot be resolved.
+pub fn identity_of(path: &Path) -> Option<Identity> {
+    identity(path, false)
 }
 
 /// Refuses, before anything runs, outputs that cannot be written (see [`resolve`]) and any

@@ -6,7 +6,9 @@
 //! The device and the unit name are accepted and ignored: every unit is the sandbox. No path
 //! leaves it: a `..` component, a leading separator (an absolute path), an empty or
 //! control-character component are *File or subdirectory name error* (-514); a symbolic link
-//! anywhere on the path, even one pointing back inside, is *Protection error* (-530). The
+//! anywhere on the path, even one pointing back inside, is *Protection error* (-530), and so
+//! is writing, appending to, renaming or deleting one of the command's own files (its program
+//! modules, robot and cell files, trace, events, I/O record) when the sandbox holds one. The
 //! sandbox directory is created on first use.
 //!
 //! An open file lives in memory: a read opens with the whole file; a write keeps what the
@@ -25,12 +27,42 @@ pub const MAX_FILE_BYTES: usize = 64 << 20;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Sandbox {
     root: PathBuf,
+    /// Files the program may read but not write, append to, rename or delete: the command's
+    /// own inputs and outputs (its modules, robot and cell files, trace, events, I/O record).
+    protected: Vec<PathBuf>,
 }
 
 impl Sandbox {
     /// A sandbox at `root` (created when a file is first opened).
     pub fn new(root: impl Into<PathBuf>) -> Self {
-        Sandbox { root: root.into() }
+        Sandbox {
+            root: root.into(),
+            protected: Vec::new(),
+        }
+    }
+
+    /// The sandbox with `paths` protected from the program's writes.
+    pub fn with_protected(mut self, paths: Vec<PathBuf>) -> Self {
+        self.protected = paths;
+        self
+    }
+
+    /// *Protection error* when `path` is one of the protected files (the same file by device
+    /// and inode, or by resolved path for one that does not exist yet: the trace is written
+    /// under its own name only when the run ends).
+    fn guard(&self, path: &Path) -> Result<(), i32> {
+        let Some(target) = crate::fsutil::identity_of(path) else {
+            return Ok(());
+        };
+        let hit = self
+            .protected
+            .iter()
+            .any(|p| crate::fsutil::identity_of(p).as_ref() == Some(&target));
+        if hit {
+            Err(codes::PROTECTION_ERROR)
+        } else {
+            Ok(())
+        }
     }
 
     /// The sandbox directory.
@@ -197,6 +229,9 @@ pub fn open(
     }
     if path.is_dir() {
         return Err(codes::IS_A_DIRECTORY);
+    }
+    if access != FileAccess::Read {
+        sandbox.guard(&path)?;
     }
     let exists = path.exists();
     match access {
@@ -456,6 +491,7 @@ pub fn delete(sandbox: &Sandbox, spec: &str) -> i32 {
         Err(code) => code,
         Ok((path, _)) if path.is_dir() => codes::IS_A_DIRECTORY,
         Ok((path, _)) if !path.exists() => codes::NONEXISTENT_FILE,
+        Ok((path, _)) if sandbox.guard(&path).is_err() => codes::PROTECTION_ERROR,
         Ok((path, _)) => match std::fs::remove_file(&path) {
             Ok(()) => codes::SUCCESS,
             Err(err) if err.kind() == std::io::ErrorKind::PermissionDenied => {
@@ -489,6 +525,9 @@ pub fn command(sandbox: &Sandbox, code: i64, out: &str) -> i32 {
             }
             if !old_path.is_file() {
                 return codes::NONEXISTENT_FILE;
+            }
+            if sandbox.guard(&old_path).is_err() || sandbox.guard(&new_path).is_err() {
+                return codes::PROTECTION_ERROR;
             }
             if new_path.exists() {
                 return codes::FILE_EXISTS;

@@ -49,6 +49,9 @@ pub struct IoOptions {
     pub allow_connect: Vec<String>,
     /// The disk sandbox.
     pub disk: PathBuf,
+    /// The command's own files, which the program may read but not write, rename or delete
+    /// (*Protection error*): `rpl run`'s modules, robot, cell, trace, events, record.
+    pub protected: Vec<PathBuf>,
     /// How long a client's connection attempt may take (then *Network timeout*).
     pub connect_timeout: Duration,
     /// Record every operation (`--record-io`).
@@ -65,6 +68,7 @@ impl Default for IoOptions {
             listen: IpAddr::V4(Ipv4Addr::LOCALHOST),
             allow_connect: Vec::new(),
             disk: PathBuf::from("disk"),
+            protected: Vec::new(),
             connect_timeout: Duration::from_secs(5),
             record: false,
             replay: None,
@@ -286,7 +290,8 @@ impl IoSystem {
     pub fn new(mut options: IoOptions) -> Self {
         let replay = options.replay.take();
         IoSystem {
-            sandbox: disk::Sandbox::new(options.disk.clone()),
+            sandbox: disk::Sandbox::new(options.disk.clone())
+                .with_protected(options.protected.clone()),
             recorder: None,
             units: BTreeMap::new(),
             status: BTreeMap::new(),
