@@ -507,3 +507,22 @@ fn engine_set_monitor_speed_slows_the_running_drive() {
     assert_eq!(slowed_end, plain_end);
     assert!((plain_end - 120.0).abs() < 1e-9);
 }
+
+#[test]
+fn a_stop_at_a_crawl_ends_within_a_few_periods_on_the_path() {
+    // V+'s lowest monitor speed is 1e-6 %. At it the clock slows toward 1e-8 of the plan; a
+    // stop played on that clock braked for days of simulated time (the monitor's ABORT of an
+    // immediate MOVE spun without end). Below a thousandth of the plan's rate the stop brakes
+    // from the arm's actual velocity: a few periods, still on the path and within the limits.
+    let (start, target) = three_joint_move();
+    // Cruising (tick 150), then the crawl; the clock ramps down at 2 per second, so by tick
+    // 300 (0.6 s later) the rate is at its floor; the stop comes then.
+    let rows = run(&start, &target, &[(150, 1e-6)], Some(300));
+    assert!(periods(&rows) < 310, "{} periods", periods(&rows));
+    assert_within_limits(&rows);
+    assert_on_joint_path(&rows, &start, &target);
+    // At rest at the end, short of the target.
+    let last = rows.last().unwrap();
+    assert_eq!(last, &rows[rows.len() - 2]);
+    assert!(last[0] < target[0] - 1.0, "{last:?}");
+}

@@ -599,3 +599,38 @@ fn the_module_s_sibling_cell_file_is_its_cell() {
     assert_eq!(rpl(&["pendant", "--json"], &dir, "").status.code(), Some(2));
     assert_eq!(rpl(&["pendant"], &dir, "").status.code(), Some(2));
 }
+
+#[test]
+fn a_held_key_refused_at_a_singularity_is_not_planned_again_at_every_repeat() {
+    // READY is a wrist singularity: a WORLD rotation jog is refused. Held for 50 s the key
+    // repeats 1,250 times; each repeat planned the 170° rotation again to refuse it again,
+    // and the scripted hold took longer than the 50 s it simulates (64 s in a release build).
+    // The refusal is kept while nothing changed, so the repeats cost nothing.
+    let dir = temp_dir("held-refusal");
+    let (send, receive) = std::sync::mpsc::channel();
+    let worker_dir = dir.clone();
+    std::thread::spawn(move || {
+        let out = rpl(
+            &["pendant", "held.v2", "--script", "-", "--json"],
+            &worker_dir,
+            "enable on\nmode world\nhold +rz 50s\n",
+        );
+        let _ = send.send(out);
+    });
+    let out = receive
+        .recv_timeout(std::time::Duration::from_secs(120))
+        .expect("the scripted hold ends");
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let refusals = report["refusals"].as_array().unwrap();
+    assert!(!refusals.is_empty());
+    assert!(
+        refusals
+            .iter()
+            .all(|r| r["code"] == "rpl::pendant::singular"),
+        "{refusals:?}"
+    );
+    // The arm stays at READY's shoulder and elbow.
+    let joints = nums(&report["joints"]);
+    assert_eq!(joints[..3], [0.0, 90.0, -90.0]);
+}

@@ -337,16 +337,21 @@ pub fn run(args: Args) -> Status {
             "failed"
         }
     };
-    if let Err(err) = output {
-        eprint_diagnostic(&err);
-        status = Status::Failed;
-    }
     // An output that cannot be written is exit status 2 whatever the program did: the file
     // the user asked for is not there.
+    let mut stream_failed = false;
     for (_, stream) in streams {
         if let Some(Err(err)) = stream.take().map(StreamingOutput::finish) {
             status = files::report(&err);
+            stream_failed = true;
         }
+    }
+    // The sinks' own write error is the same failure as the file's, said once.
+    if let Err(err) = output
+        && !stream_failed
+    {
+        eprint_diagnostic(&err);
+        status = Status::Failed;
     }
     if let Some(output) = &record_output
         && let Some(bytes) = engine.io_record()

@@ -564,6 +564,7 @@ impl Session {
         }
     }
 
+    /// V+: "The speed cannot be set lower than 0.000001" (eV+ OS Reference Guide, SPEED).
     fn speed(&mut self, args: &str, out: &mut Output) {
         if args.is_empty() {
             let speed = self.engine.controller().settings().monitor_speed;
@@ -574,14 +575,21 @@ impl Session {
             return;
         }
         match self.eval_text(args) {
-            Ok(crate::interp::Value::Real(x)) if x > 0.0 && x <= 100.0 => {
+            Ok(crate::interp::Value::Real(x))
+                if (crate::sim::MIN_MONITOR_SPEED..=100.0).contains(&x) =>
+            {
                 self.engine.controller_mut().settings_mut().monitor_speed = x;
             }
             Ok(other) => {
+                // A number as it is (1e-7, not the 6-decimal `0` of TYPE).
+                let shown = match other {
+                    crate::interp::Value::Real(x) => crate::numtext::Num(x).to_string(),
+                    other => other.to_string(),
+                };
                 let err = bad(
                     Command::Speed,
                     format!(
-                        "the monitor speed is a percentage above 0 and at most 100, not {other}"
+                        "the monitor speed is a percentage from 0.000001 to 100 (V+'s range), not {shown}"
                     ),
                 );
                 self.error(out, &err);

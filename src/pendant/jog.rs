@@ -73,6 +73,39 @@ pub(crate) struct JogRequest {
     pub speed: f64,
 }
 
+/// A jog that was refused, with what its refusal depended on: the joints, the tool pose (TOOL
+/// and BASE in it) and the jaws' opening (the contact probe). The cell's boxes move only with
+/// the arm or the jaws, so the same request from the same state is refused the same way.
+#[derive(Debug, Clone)]
+pub(crate) struct RefusedJog {
+    request: JogRequest,
+    joints: Vec<f64>,
+    here: Pose,
+    opening: f64,
+    /// The refusal.
+    pub error: PendantError,
+}
+
+impl RefusedJog {
+    pub(crate) fn new(request: JogRequest, controller: &Controller, error: PendantError) -> Self {
+        RefusedJog {
+            request,
+            joints: controller.joints().to_vec(),
+            here: controller.here(),
+            opening: controller.gripper().opening(),
+            error,
+        }
+    }
+
+    /// Whether `request` from `controller`'s state is the refused one.
+    pub(crate) fn is_same(&self, request: &JogRequest, controller: &Controller) -> bool {
+        self.request == *request
+            && self.joints == controller.joints()
+            && self.here == controller.here()
+            && self.opening == controller.gripper().opening()
+    }
+}
+
 /// Starts a jog on `controller` (which must be at rest). `Ok(reason)`: started; `reason` is
 /// why it ends short of what was asked (reported when it gets there). `Err`: refused.
 pub(crate) fn start_jog(

@@ -123,6 +123,10 @@ pub struct Pendant {
     notices: Vec<Notice>,
     /// The last refused jog key, why, and when (repeats of it are not reported again).
     last_jog_refusal: Option<((Axis, bool), Refusal, f64)>,
+    /// The last jog the planner refused and the state of the arm it was refused from: a held
+    /// key repeats every 40 ms, and planning a 170° rotation again at each repeat, to be
+    /// refused again, made a scripted hold run slower than real time.
+    pub(crate) refused_jog: Option<super::jog::RefusedJog>,
     /// How many of `notices` [`Pendant::take_notices`] has handed out.
     notices_taken: usize,
 }
@@ -182,6 +186,7 @@ impl Pendant {
             source_name,
             notices: Vec::new(),
             last_jog_refusal: None,
+            refused_jog: None,
             notices_taken: 0,
         };
         pendant.engine.controller_mut().set_cell(cell);

@@ -4,7 +4,7 @@ use crate::sim::GripCommand;
 
 use super::action::{Action, Axis, Hand, Increment, JogBy, Mode};
 use super::error::PendantError;
-use super::jog::{JogRequest, move_joint, start_jog};
+use super::jog::{JogRequest, RefusedJog, move_joint, start_jog};
 use super::machine::{ActiveJog, CompState, ENABLE_TIMEOUT, Pendant, SPEED_NOTCHES};
 
 impl Pendant {
@@ -221,7 +221,26 @@ impl Pendant {
             distance,
             speed: self.speed,
         };
-        let reason = start_jog(self.engine.controller_mut(), &request)?;
+        // The same request from the same state is refused again without planning it again.
+        if let Some(refused) = &self.refused_jog
+            && refused.is_same(&request, self.engine.controller())
+        {
+            return Err(refused.error.clone());
+        }
+        let reason = match start_jog(self.engine.controller_mut(), &request) {
+            Ok(reason) => {
+                self.refused_jog = None;
+                reason
+            }
+            Err(error) => {
+                self.refused_jog = Some(RefusedJog::new(
+                    request,
+                    self.engine.controller(),
+                    error.clone(),
+                ));
+                return Err(error);
+            }
+        };
         self.jog = Some(ActiveJog {
             axis,
             positive,

@@ -58,6 +58,10 @@ mod world;
 pub use system_state::MotionPhase;
 use world::geometry_of;
 
+/// The lowest monitor speed, percent: V+'s ("The speed cannot be set lower than 0.000001",
+/// eV+ OS Reference Guide, SPEED monitor command).
+pub const MIN_MONITOR_SPEED: f64 = 1e-6;
+
 /// Settings of a controller that do not change during a run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ControllerOptions {
@@ -101,8 +105,8 @@ pub struct MotionSettings {
     pub speed_always: SpeedSetting,
     /// `SPEED n` without ALWAYS: the next motion only.
     pub speed_once: Option<SpeedSetting>,
-    /// Monitor speed, percent (default 100): multiplies the program speed; a change also
-    /// rescales the motion in progress (see `sim::timescale`).
+    /// Monitor speed, percent (default 100, at least [`MIN_MONITOR_SPEED`]): multiplies the
+    /// program speed; a change also rescales the motion in progress (see `sim::timescale`).
     pub monitor_speed: f64,
     /// `ACCEL a, d`, percent.
     pub accel: f64,
@@ -695,6 +699,8 @@ impl Controller {
     /// planner's stop). The stop itself takes control periods; `is_moving` stays true until
     /// the arm is at rest. Used for UNTIL, REACTI and abort.
     pub fn stop_motion(&mut self) {
+        /// Below this clock rate a stop brakes from the arm's actual velocity (see below).
+        const SLOW_STOP_RATE: f64 = 1e-3;
         // A motion queued to blend out of this one is dropped with it.
         self.queued = None;
         if let Some(active) = self.active.take() {
@@ -704,7 +710,11 @@ impl Controller {
                 blend_out: false,
                 ..active.end
             };
-            self.active = if rate > 1.0 {
+            // Far slower than planned (a monitor speed of a thousandth of the plan's, V+ allows
+            // down to 1e-6 %), the stop played on the motion's clock would last as much longer:
+            // days of braking from a crawl. It starts at the arm's actual velocity instead,
+            // a thousandth of the plan's at most, and stops within a few periods.
+            self.active = if !(SLOW_STOP_RATE..=1.0).contains(&rate) {
                 // Faster than planned: the stop starts at the arm's actual velocity (rate
                 // times the plan's) and brakes at its own planned pace.
                 let stop = active.trajectory.stop_from_scaled(active.elapsed, rate);

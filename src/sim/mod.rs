@@ -199,7 +199,8 @@ pub mod system;
 mod timescale;
 
 pub use controller::{
-    Controller, ControllerOptions, MotionEnd, MotionError, MotionPhase, MotionSettings, SettleMode,
+    Controller, ControllerOptions, MIN_MONITOR_SPEED, MotionEnd, MotionError, MotionPhase,
+    MotionSettings, SettleMode,
 };
 pub use gripper::{GripCommand, Gripper, GripperOptions};
 pub use pacing::{PaceReport, Pacer};

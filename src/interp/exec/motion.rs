@@ -312,7 +312,8 @@ impl Engine {
                 let has = |m: Modifier| modifiers.contains(&m);
                 let settings = self.controller.settings_mut();
                 if has(Modifier::Monitor) {
-                    settings.monitor_speed = value.min(100.0);
+                    // V+'s range: at most 100, at least 1e-6 (eV+ OS Reference Guide, SPEED).
+                    settings.monitor_speed = value.clamp(crate::sim::MIN_MONITOR_SPEED, 100.0);
                     return Ok(Flow::Next);
                 }
                 let setting = if has(Modifier::Mmps) || has(Modifier::Ips) {
