@@ -1,12 +1,13 @@
-//! Robustness of what a user types at the two interactive front ends: random scripted monitor
-//! sessions (`rpl repl` on standard input) and random pendant scripts (`rpl pendant --script
-//! -`), built from every command with hostile arguments (1e308, NaN, missing operands, files
+//! Robustness of what a user types at the interactive front ends: random scripted monitor
+//! sessions (`rpl repl` on standard input), random pendant scripts (`rpl pendant --script
+//! -`) and random editor sessions of the language server (`rpl lsp`: broken edits, positions
+//! past the end, every request), built from every command with hostile arguments (1e308, NaN, missing operands, files
 //! that are devices or absent, programs entered half-way). Each runs as the binary a user runs,
 //! under a wall-clock cap: it ends with exit status 0, 1 or 2 (never a panic, a signal or a
 //! hang) and says nothing in Rust's debug form.
 //!
 //! Fixed seed; `RPL_PROPTEST_CASES` scales the number of sessions (default 300: 7 monitor
-//! sessions, about a second each in a debug build, and 80 pendant scripts).
+//! sessions, about a second each in a debug build, 80 pendant scripts, 30 editor sessions).
 
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -251,5 +252,121 @@ fn random_pendant_scripts_end_with_a_status() {
             &script,
         );
         assert_ended_well("rpl pendant --script", &script, ended);
+    }
+}
+
+/// One framed JSON-RPC message.
+fn lsp_message(value: serde_json::Value) -> String {
+    let body = value.to_string();
+    format!("Content-Length: {}\r\n\r\n{body}", body.len())
+}
+
+/// A program of `programs/` with a few characters cut, inserted or replaced.
+fn edited_program(rng: &mut ChaCha8Rng, programs: &[String]) -> String {
+    let mut chars: Vec<char> = programs.choose(rng).unwrap().chars().collect();
+    for _ in 0..rng.random_range(0..6) {
+        if chars.is_empty() {
+            break;
+        }
+        let at = rng.random_range(0..chars.len());
+        match rng.random_range(0..3) {
+            0 => {
+                let end = (at + rng.random_range(1..50)).min(chars.len());
+                chars.drain(at..end);
+            }
+            1 => {
+                let piece = ["(", "\"", ".END", "\n", "MOVE ", "1e309", "é", "\r", ":"]
+                    .choose(rng)
+                    .unwrap();
+                chars.splice(at..at, piece.chars());
+            }
+            _ => chars[at] = char::from_u32(rng.random_range(1..0x2fff)).unwrap_or('?'),
+        }
+    }
+    chars.into_iter().collect()
+}
+
+fn lsp_position(rng: &mut ChaCha8Rng) -> serde_json::Value {
+    let line = *[0, 1, 5, 20, 100, 1_000_000].choose(rng).unwrap();
+    let character = *[0, 1, 3, 10, 200, 1_000_000].choose(rng).unwrap();
+    serde_json::json!({"line": line, "character": character})
+}
+
+fn lsp_session(rng: &mut ChaCha8Rng, programs: &[String], uri: &str) -> String {
+    use serde_json::json;
+    let mut out = lsp_message(json!({"jsonrpc": "2.0", "id": 1, "method": "initialize",
+        "params": {"capabilities": {}}}));
+    out += &lsp_message(json!({"jsonrpc": "2.0", "method": "initialized", "params": {}}));
+    let text = edited_program(rng, programs);
+    out += &lsp_message(json!({"jsonrpc": "2.0", "method": "textDocument/didOpen",
+        "params": {"textDocument": {"uri": uri, "languageId": "rpl", "version": 1, "text": text}}}));
+    let requests = [
+        "hover",
+        "completion",
+        "definition",
+        "references",
+        "rename",
+        "prepareRename",
+        "signatureHelp",
+        "documentSymbol",
+        "formatting",
+        "rangeFormatting",
+        "codeAction",
+        "semanticTokens/full",
+    ];
+    let mut id = 2;
+    for _ in 0..rng.random_range(1..25) {
+        id += 1;
+        let document = json!({"uri": uri});
+        let inserted = *["", "x", "\n", ".PROGRAM b()\n", "é"].choose(rng).unwrap();
+        let new_name = *["x", "", "1a", "a b"].choose(rng).unwrap();
+        let message = match rng.random_range(0..5) {
+            0 => json!({"jsonrpc": "2.0", "method": "textDocument/didChange",
+                "params": {"textDocument": {"uri": uri, "version": id},
+                    "contentChanges": [{"range": {"start": lsp_position(rng), "end": lsp_position(rng)},
+                        "text": inserted}]}}),
+            1 => json!({"jsonrpc": "2.0", "method": "textDocument/didChange",
+                "params": {"textDocument": {"uri": uri, "version": id},
+                    "contentChanges": [{"text": edited_program(rng, programs)}]}}),
+            2 => json!({"jsonrpc": "2.0", "id": id, "method": "workspace/executeCommand",
+                "params": {"command": "rpl.dryRun", "arguments": [uri, "main"]}}),
+            _ => {
+                let method = *requests.choose(rng).unwrap();
+                let range = json!({"start": lsp_position(rng), "end": lsp_position(rng)});
+                json!({"jsonrpc": "2.0", "id": id, "method": format!("textDocument/{method}"),
+                    "params": {"textDocument": document, "position": lsp_position(rng),
+                        "range": range, "newName": new_name,
+                        "context": {"diagnostics": [], "includeDeclaration": true},
+                        "options": {"tabSize": 4, "insertSpaces": true}}})
+            }
+        };
+        out += &lsp_message(message);
+    }
+    out += &lsp_message(json!({"jsonrpc": "2.0", "id": id + 1, "method": "shutdown"}));
+    out += &lsp_message(json!({"jsonrpc": "2.0", "method": "exit"}));
+    out
+}
+
+#[test]
+fn random_editor_sessions_keep_the_language_server_up() {
+    // Edits that break the program anywhere, requests at positions past the end, ranges
+    // backwards: the server answers each and exits 0 at `exit` after `shutdown`.
+    let dir = scratch("lsp");
+    let programs: Vec<String> =
+        std::fs::read_dir(format!("{}/programs", env!("CARGO_MANIFEST_DIR")))
+            .unwrap()
+            .flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "rpl"))
+            .map(|e| std::fs::read_to_string(e.path()).unwrap())
+            .collect();
+    let uri = format!("file://{}/a.rpl", dir.display());
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5250_4c32);
+    for _ in 0..(cases() / 10).max(1) {
+        let session = lsp_session(&mut rng, &programs, &uri);
+        let (code, text) = run_session(&dir, &["lsp"], &session);
+        assert!(
+            code == Some(0) && !text.contains("panicked"),
+            "rpl lsp ended with {code:?} on:\n{session}\n--- output ---\n{text}"
+        );
     }
 }
