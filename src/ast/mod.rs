@@ -10,11 +10,13 @@
 mod expr;
 mod io;
 mod module;
+mod operands;
 mod span;
 mod stmt;
 
 pub use expr::*;
 pub use io::*;
 pub use module::*;
+pub use operands::*;
 pub use span::*;
 pub use stmt::*;

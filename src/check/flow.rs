@@ -649,144 +649,45 @@ fn system_effects<'a>(
     reads: &mut Vec<&'a Expr>,
     writes: &mut Vec<Cow<'a, str>>,
 ) {
-    use crate::ast::SystemStmt as S;
-    let name_indices = |name: &'a Expr, reads: &mut Vec<&'a Expr>| {
-        if let ExprKind::Element { indices, .. } = &name.kind {
-            reads.extend(indices);
-        }
-    };
-    match system {
-        S::Timer { timer, value } => reads.extend([timer, value]),
-        S::Execute {
-            task,
-            args,
-            cycles,
-            step,
-            ..
-        } => {
-            reads.extend(task.iter().chain(cycles).chain(step));
-            reads.extend(args.iter().flatten());
-        }
-        S::Abort { task } | S::Kill { task } | S::Release { task } | S::Event { task, .. } => {
-            reads.extend(task)
-        }
-        S::WaitEvent { mask, timeout } => reads.extend(mask.iter().chain(timeout)),
-        S::Attach { lun, mode, device } => {
-            reads.extend(mode.iter().chain(device));
-            // With mode bit 3 (mode 4) the controller assigns the unit to the variable: a
-            // variable with a mode that may have that bit is assigned, not read.
-            let may_allocate = match mode.as_ref().map(|m| &m.kind) {
-                Some(ExprKind::Number(x)) => (*x as i64) & 4 != 0,
-                Some(_) => true,
-                None => false,
-            };
-            match lun.as_ref().map(|l| &l.kind) {
-                Some(ExprKind::Variable(name)) if may_allocate => {
-                    writes.push(Cow::from(name.key.as_str()))
-                }
-                Some(ExprKind::Element { array, indices }) if may_allocate => {
-                    reads.extend(indices);
-                    writes.push(Cow::from(array.key.as_str()));
-                }
-                _ => reads.extend(lun),
-            }
-        }
-        S::Detach { lun } => reads.extend(lun),
-        S::Select { unit, .. } => reads.push(unit),
-        S::Enable { switches, .. } => switches.iter().for_each(|s| name_indices(s, reads)),
-        S::SetSwitch {
-            switch: name,
-            value,
-        }
-        | S::Parameter {
-            parameter: name,
-            value,
-        } => {
-            name_indices(name, reads);
-            reads.push(value);
-        }
-        S::Calibrate { mode, status } => {
-            reads.extend(mode);
-            if let Some(status) = status {
-                reads.extend(indices(status));
-                writes.extend(status.name().map(|name| Cow::from(name.key.as_str())));
-            }
-        }
-        S::Brake | S::EStop => {}
-    }
+    crate::ast::system_operands(system, &mut |operand| {
+        operand_effects(operand, reads, writes)
+    });
 }
 
 /// What an I/O statement reads and assigns: READ assigns its variables (and a TCP server's
 /// handle variable, the record operand), FCMND its reply.
 fn io_effects<'a>(io: &'a IoStmt, reads: &mut Vec<&'a Expr>, writes: &mut Vec<Cow<'a, str>>) {
-    match io {
-        IoStmt::Open {
-            lun,
-            mode,
-            attributes,
-        } => {
-            reads.push(lun);
-            reads.extend(mode);
-            reads.extend(attributes.iter().flatten());
+    crate::ast::io_operands(io, &mut |operand| operand_effects(operand, reads, writes));
+}
+
+/// What one operand of a V+ or I/O statement reads and assigns.
+fn operand_effects<'a>(
+    operand: crate::ast::Operand<'a>,
+    reads: &mut Vec<&'a Expr>,
+    writes: &mut Vec<Cow<'a, str>>,
+) {
+    use crate::ast::Operand;
+    match operand {
+        Operand::Read(expr) => reads.push(expr),
+        Operand::Assigned(target) => {
+            reads.extend(indices(target));
+            writes.extend(target.name().map(|name| Cow::from(name.key.as_str())));
         }
-        IoStmt::OpenFile {
-            lun,
-            record_length,
-            mode,
-            spec,
-            ..
-        } => {
-            reads.extend([lun, spec]);
-            reads.extend(record_length.iter().chain(mode));
-        }
-        IoStmt::Close { lun } | IoStmt::Empty { lun } => reads.push(lun),
-        IoStmt::Seek { lun, record } => reads.extend([lun, record]),
-        IoStmt::Command {
-            lun,
-            code,
-            out,
-            reply,
-        } => {
-            reads.extend([lun, code]);
-            reads.extend(out);
-            if let Some(reply) = reply {
-                reads.extend(indices(reply));
-                writes.extend(reply.name().map(|name| Cow::from(name.key.as_str())));
+        Operand::AssignedIfVariable(expr) => match &expr.kind {
+            ExprKind::Variable(name) => writes.push(Cow::from(name.key.as_str())),
+            ExprKind::Element { array, indices } => {
+                reads.extend(indices);
+                writes.push(Cow::from(array.key.as_str()));
+            }
+            _ => reads.push(expr),
+        },
+        Operand::SwitchName(name) => {
+            if let ExprKind::Element { indices, .. } = &name.kind {
+                reads.extend(indices);
             }
         }
-        IoStmt::Delete { lun, object } => reads.extend([lun, object]),
-        IoStmt::Read {
-            lun,
-            record,
-            mode,
-            targets,
-        } => {
-            reads.push(lun);
-            reads.extend(mode);
-            match record.as_ref().map(|r| &r.kind) {
-                Some(ExprKind::Variable(name)) => writes.push(Cow::from(name.key.as_str())),
-                Some(ExprKind::Element { array, indices }) => {
-                    reads.extend(indices);
-                    writes.push(Cow::from(array.key.as_str()));
-                }
-                _ => reads.extend(record),
-            }
-            for t in targets {
-                reads.extend(indices(t));
-                writes.extend(t.name().map(|name| Cow::from(name.key.as_str())));
-            }
-        }
-        IoStmt::Write {
-            lun,
-            record,
-            mode,
-            items,
-            ..
-        } => {
-            reads.push(lun);
-            reads.extend(record.iter().chain(mode));
-            reads.extend(items.iter().flatten());
-        }
+        // A program is not a variable.
+        Operand::Program(..) => {}
     }
 }
 

@@ -276,162 +276,37 @@ impl Walker<'_> {
     /// A V+ system statement: its expressions are reads, except switch and parameter names
     /// (not variables), EXECUTE's program (a call) and CALIBRATE's status (a write).
     fn system(&mut self, system: &SystemStmt) {
-        use SystemStmt as S;
-        let name_indices = |this: &mut Self, name: &Expr| {
-            if let ExprKind::Element { indices, .. } = &name.kind {
-                this.exprs(indices);
-            }
-        };
-        match system {
-            S::Timer { timer, value } => {
-                self.expr(timer);
-                self.expr(value);
-            }
-            S::Execute {
-                task,
-                program,
-                args,
-                cycles,
-                step,
-                ..
-            } => {
-                self.opt(task);
-                if let Some(program) = program {
-                    self.program_ref(program, RefKind::Call, args.len());
-                }
-                for arg in args {
-                    self.opt(arg);
-                }
-                self.opt(cycles);
-                self.opt(step);
-            }
-            S::Abort { task } | S::Kill { task } | S::Release { task } | S::Event { task, .. } => {
-                self.opt(task)
-            }
-            S::WaitEvent { mask, timeout } => {
-                self.opt(mask);
-                self.opt(timeout);
-            }
-            S::Attach { lun, mode, device } => {
-                self.opt(lun);
-                self.opt(mode);
-                self.opt(device);
-            }
-            S::Detach { lun } => self.opt(lun),
-            S::Select { unit, .. } => self.expr(unit),
-            S::Enable { switches, .. } => {
-                for switch in switches {
-                    name_indices(self, switch);
-                }
-            }
-            S::SetSwitch {
-                switch: name,
-                value,
-            }
-            | S::Parameter {
-                parameter: name,
-                value,
-            } => {
-                name_indices(self, name);
-                self.expr(value);
-            }
-            S::Calibrate { mode, status } => {
-                self.opt(mode);
-                if let Some(status) = status {
-                    self.target(status, Role::Write);
-                }
-            }
-            S::Brake | S::EStop => {}
-        }
-    }
-
-    /// An operand the statement assigns when it is a variable (a TCP server READ's handle),
-    /// else reads.
-    fn assigned_operand(&mut self, expr: &Expr) {
-        match &expr.kind {
-            ExprKind::Variable(name) => self.occurrence(name, Role::Write),
-            ExprKind::Element { array, indices } => {
-                self.occurrence(array, Role::Write);
-                self.exprs(indices);
-            }
-            _ => self.expr(expr),
-        }
+        crate::ast::system_operands(system, &mut |operand| self.operand(operand));
     }
 
     /// An I/O statement: its expressions are reads, READ's variables, its handle operand
     /// and FCMND's reply writes.
     fn io(&mut self, io: &IoStmt) {
-        match io {
-            IoStmt::Open {
-                lun,
-                mode,
-                attributes,
-            } => {
-                self.expr(lun);
-                self.opt(mode);
-                for attribute in attributes {
-                    self.opt(attribute);
+        crate::ast::io_operands(io, &mut |operand| self.operand(operand));
+    }
+
+    /// One operand of a V+ or I/O statement.
+    fn operand(&mut self, operand: crate::ast::Operand<'_>) {
+        use crate::ast::Operand;
+        match operand {
+            Operand::Read(expr) => self.expr(expr),
+            Operand::Assigned(target) => self.target(target, Role::Write),
+            // An operand the statement assigns when it is a variable (a TCP server READ's
+            // handle, ATTACH's allocated unit), else reads.
+            Operand::AssignedIfVariable(expr) => match &expr.kind {
+                ExprKind::Variable(name) => self.occurrence(name, Role::Write),
+                ExprKind::Element { array, indices } => {
+                    self.occurrence(array, Role::Write);
+                    self.exprs(indices);
+                }
+                _ => self.expr(expr),
+            },
+            Operand::SwitchName(name) => {
+                if let ExprKind::Element { indices, .. } = &name.kind {
+                    self.exprs(indices);
                 }
             }
-            IoStmt::OpenFile {
-                lun,
-                record_length,
-                mode,
-                spec,
-                ..
-            } => {
-                self.expr(lun);
-                self.opt(record_length);
-                self.opt(mode);
-                self.expr(spec);
-            }
-            IoStmt::Close { lun } | IoStmt::Empty { lun } => self.expr(lun),
-            IoStmt::Seek { lun, record: other } | IoStmt::Delete { lun, object: other } => {
-                self.expr(lun);
-                self.expr(other);
-            }
-            IoStmt::Command {
-                lun,
-                code,
-                out,
-                reply,
-            } => {
-                self.expr(lun);
-                self.expr(code);
-                self.opt(out);
-                if let Some(reply) = reply {
-                    self.target(reply, Role::Write);
-                }
-            }
-            IoStmt::Read {
-                lun,
-                record,
-                mode,
-                targets,
-            } => {
-                self.expr(lun);
-                if let Some(record) = record {
-                    self.assigned_operand(record);
-                }
-                self.opt(mode);
-                for target in targets {
-                    self.target(target, Role::Write);
-                }
-            }
-            IoStmt::Write {
-                lun,
-                record,
-                mode,
-                items,
-                ..
-            } => {
-                self.expr(lun);
-                self.opt(record);
-                self.opt(mode);
-                for item in items {
-                    self.opt(item);
-                }
-            }
+            Operand::Program(program, args) => self.program_ref(program, RefKind::Call, args),
         }
     }
 
