@@ -16,25 +16,7 @@ pub const IO_STATEMENTS: &[&str] = &[
     "FDELETE", "READ", "WRITE",
 ];
 
-type Tokens<'t, 'src> = &'t [(Token<'src>, Span)];
-
-/// The index of the `)` matching the `(` at `open`.
-fn matching_paren(tokens: &[(Token<'_>, Span)], open: usize) -> Option<usize> {
-    let mut depth = 0usize;
-    for (index, (token, _)) in tokens.iter().enumerate().skip(open) {
-        match token {
-            Token::LParen => depth += 1,
-            Token::RParen => {
-                depth = depth.checked_sub(1)?;
-                if depth == 0 {
-                    return Some(index);
-                }
-            }
-            _ => {}
-        }
-    }
-    None
-}
+use super::vplus::{Tokens, matching_paren};
 
 /// The usage line of each statement, for diagnostics.
 fn usage(word: &str) -> &'static str {

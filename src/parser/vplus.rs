@@ -35,10 +35,12 @@ pub const VPLUS_STATEMENTS: &[&str] = &[
     "ESTOP",
 ];
 
-type Tokens<'t, 'src> = &'t [(Token<'src>, Span)];
+/// The tokens of one statement's operands.
+pub(super) type Tokens<'t, 'src> = &'t [(Token<'src>, Span)];
 
-/// The index of the `)` matching the `(` at `open`.
-fn matching_paren(tokens: &[(Token<'_>, Span)], open: usize) -> Option<usize> {
+/// The index of the `)` matching the `(` at `open` (the V+ and I/O statements' unit
+/// operands, `(lun, mode)`).
+pub(super) fn matching_paren(tokens: &[(Token<'_>, Span)], open: usize) -> Option<usize> {
     let mut depth = 0usize;
     for (index, (token, _)) in tokens.iter().enumerate().skip(open) {
         match token {
