@@ -459,6 +459,24 @@ impl IoSystem {
             .get_mut(&(task, lun))
             .ok_or(IoError::NotAttached { lun })
     }
+
+    /// The unit, which `operation` (a disk-only statement) needs attached to the disk.
+    fn disk_unit_mut(
+        &mut self,
+        task: usize,
+        lun: i64,
+        operation: &'static str,
+    ) -> Result<&mut Unit, IoError> {
+        let unit = self.unit_mut(task, lun)?;
+        if !matches!(unit.device, Device::Disk { .. }) {
+            return Err(IoError::WrongDevice {
+                operation,
+                device: unit.device.name(),
+                lun,
+            });
+        }
+        Ok(unit)
+    }
 }
 
 /// A unit number RPL has: 0 to 31.

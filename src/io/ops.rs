@@ -419,14 +419,7 @@ impl IoSystem {
     ) -> Result<i32, IoError> {
         let replaying = self.replay.is_some();
         let sandbox = self.sandbox.clone();
-        let unit = self.unit_mut(task, lun)?;
-        if !matches!(unit.device, Device::Disk { .. }) {
-            return Err(IoError::WrongDevice {
-                operation: access.keyword(),
-                device: unit.device.name(),
-                lun,
-            });
-        }
+        let unit = self.disk_unit_mut(task, lun, access.keyword())?;
         let mut entry = Entry::new(clock.tick, task, lun, Op::OpenFile, codes::SUCCESS);
         entry.text = Some(spec.to_string());
         entry.code = Some(access_code(access));
@@ -599,14 +592,7 @@ impl IoSystem {
     ) -> Result<i32, IoError> {
         let replaying = self.replay.is_some();
         let sandbox = self.sandbox.clone();
-        let unit = self.unit_mut(task, lun)?;
-        if !matches!(unit.device, Device::Disk { .. }) {
-            return Err(IoError::WrongDevice {
-                operation: "FDELETE",
-                device: unit.device.name(),
-                lun,
-            });
-        }
+        let unit = self.disk_unit_mut(task, lun, "FDELETE")?;
         let open = unit.opened != Opened::Nothing;
         let mut entry = Entry::new(clock.tick, task, lun, Op::Delete, codes::SUCCESS);
         entry.text = Some(spec.to_string());
