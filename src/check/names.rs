@@ -102,27 +102,37 @@ fn labels(program: &Program, out: &mut Vec<CheckDiagnostic>) {
     });
 }
 
+/// A CALL or EXECUTE of `callee` with `given` arguments at `span`: the program must exist
+/// and take at least that many parameters.
+fn arguments(
+    context: &Context<'_>,
+    callee: &Name,
+    given: usize,
+    span: Span,
+    out: &mut Vec<CheckDiagnostic>,
+) {
+    let Some(found) = resolve(context, callee, out) else {
+        return;
+    };
+    let expected = found.signature.params.len();
+    if given > expected {
+        out.push(CheckDiagnostic::ArgumentCount {
+            program: callee.text.clone(),
+            expected,
+            given,
+            span,
+            definition: found.header,
+        });
+    }
+}
+
 fn calls(context: &Context<'_>, program: &Program, out: &mut Vec<CheckDiagnostic>) {
     walk_stmts(&program.body, &mut |stmt| match &stmt.kind {
         StmtKind::Call {
             program: callee,
             args,
             ..
-        } => {
-            let Some(found) = resolve(context, callee, out) else {
-                return;
-            };
-            let expected = found.signature.params.len();
-            if args.len() > expected {
-                out.push(CheckDiagnostic::ArgumentCount {
-                    program: callee.text.clone(),
-                    expected,
-                    given: args.len(),
-                    span: stmt.span,
-                    definition: found.header,
-                });
-            }
-        }
+        } => arguments(context, callee, args.len(), stmt.span, out),
         StmtKind::React {
             program: callee, ..
         }
@@ -133,21 +143,7 @@ fn calls(context: &Context<'_>, program: &Program, out: &mut Vec<CheckDiagnostic
             program: Some(callee),
             args,
             ..
-        }) => {
-            let Some(found) = resolve(context, callee, out) else {
-                return;
-            };
-            let expected = found.signature.params.len();
-            if args.len() > expected {
-                out.push(CheckDiagnostic::ArgumentCount {
-                    program: callee.text.clone(),
-                    expected,
-                    given: args.len(),
-                    span: stmt.span,
-                    definition: found.header,
-                });
-            }
-        }
+        }) => arguments(context, callee, args.len(), stmt.span, out),
         // CALLS "name": a constant names a program the module must have.
         StmtKind::Calls { program, .. } => {
             if let crate::ast::ExprKind::String(text) = &program.kind {
