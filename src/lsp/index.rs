@@ -379,6 +379,23 @@ impl Walker<'_> {
         }
     }
 
+    /// The arguments of a CALL or CALLS: a variable, a whole array or an element is passed
+    /// by reference (the callee may assign it), anything else is read.
+    fn call_arguments(&mut self, args: &[Option<Expr>]) {
+        for arg in args.iter().flatten() {
+            match &arg.kind {
+                ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
+                    self.occurrence(name, Role::ByReference)
+                }
+                ExprKind::Element { array, indices } => {
+                    self.occurrence(array, Role::ByReference);
+                    self.exprs(indices);
+                }
+                _ => self.expr(arg),
+            }
+        }
+    }
+
     fn stmt(&mut self, stmt: &Stmt) {
         let outer = self.stmt;
         self.stmt = stmt.span;
@@ -387,18 +404,7 @@ impl Walker<'_> {
             StmtKind::Tolerance { tolerance, .. } => self.opt(tolerance),
             StmtKind::Calls { program, args } => {
                 self.expr(program);
-                for arg in args.iter().flatten() {
-                    match &arg.kind {
-                        ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
-                            self.occurrence(name, Role::ByReference)
-                        }
-                        ExprKind::Element { array, indices } => {
-                            self.occurrence(array, Role::ByReference);
-                            self.exprs(indices);
-                        }
-                        _ => self.expr(arg),
-                    }
-                }
+                self.call_arguments(args);
             }
             StmtKind::System(system) => self.system(system),
             StmtKind::Io(io) => self.io(io),
@@ -557,18 +563,7 @@ impl Walker<'_> {
             StmtKind::Goto { target } => self.info.label_refs.push(*target),
             StmtKind::Call { program, args, .. } => {
                 self.program_ref(program, RefKind::Call, args.len());
-                for arg in args.iter().flatten() {
-                    match &arg.kind {
-                        ExprKind::Variable(name) | ExprKind::WholeArray(name) => {
-                            self.occurrence(name, Role::ByReference)
-                        }
-                        ExprKind::Element { array, indices } => {
-                            self.occurrence(array, Role::ByReference);
-                            self.exprs(indices);
-                        }
-                        _ => self.expr(arg),
-                    }
-                }
+                self.call_arguments(args);
             }
             StmtKind::Type { items } => {
                 for item in items {
