@@ -439,19 +439,7 @@ impl Engine {
                 Span::at(0),
             ));
         };
-        if compiled.syntax_errors > 0 {
-            return Err(self.not_executable(&compiled, Span::at(0)));
-        }
-        if args.len() > compiled.params.len() {
-            return Err(RuntimeError::new(
-                RuntimeErrorKind::ArgumentCount {
-                    program: compiled.name.clone(),
-                    expected: compiled.params.len(),
-                    found: args.len(),
-                },
-                Span::at(0),
-            ));
-        }
+        self.check_runnable(&compiled, args.len(), Span::at(0), || Span::at(0))?;
         let mut vars = HashMap::new();
         for (param, value) in compiled.params.iter().zip(args) {
             vars.insert(

@@ -125,6 +125,32 @@ impl Engine {
             .map(|program| program.syntax_errors == 0)
     }
 
+    /// Whether `program` may be called, started or EXECUTEd with `given` arguments: no syntax
+    /// error in it (`rpl::runtime::not_executable` at `blame`) and no more arguments than it
+    /// has parameters (`rpl::runtime::argument_count` at `count_at()`).
+    pub(crate) fn check_runnable(
+        &self,
+        program: &crate::interp::compile::CompiledProgram,
+        given: usize,
+        blame: Span,
+        count_at: impl FnOnce() -> Span,
+    ) -> Result<(), RuntimeError> {
+        if program.syntax_errors > 0 {
+            return Err(self.not_executable(program, blame));
+        }
+        if given > program.params.len() {
+            return Err(RuntimeError::new(
+                RuntimeErrorKind::ArgumentCount {
+                    program: program.name.clone(),
+                    expected: program.params.len(),
+                    found: given,
+                },
+                count_at(),
+            ));
+        }
+        Ok(())
+    }
+
     /// The error for calling or starting a program that is not executable, at `span`.
     pub(crate) fn not_executable(
         &self,

@@ -336,10 +336,15 @@ impl Engine {
         }
     }
 
-    /// The text of a WRITE record (or FOPEN's attribute list), composed like TYPE's output:
-    /// numbers in the current format, `/Xn` spaces, `/Cn` line ends (CR-LF on a device),
-    /// and whether the record ends in a line end (not after `/S`).
-    fn record_text(&mut self, items: &[&Expr], crlf: bool) -> Result<(String, bool), RuntimeError> {
+    /// The text of a WRITE record, FOPEN's attribute list or TYPE's output: numbers in the
+    /// default form until a format specifier (transformations and precision points in their
+    /// usual display), `/Xn` spaces, `/Cn` line ends (CR-LF on a device when `crlf`), and
+    /// whether it ends in a line end (not after `/S` or `/N`).
+    pub(super) fn record_text(
+        &mut self,
+        items: &[&Expr],
+        crlf: bool,
+    ) -> Result<(String, bool), RuntimeError> {
         let mut text = String::new();
         let mut newline = true;
         let mut format = FormatSpec::Default;

@@ -32,28 +32,11 @@ fn bad_operand(what: impl Into<String>, help: impl Into<String>) -> RuntimeError
 }
 
 impl Engine {
-    /// The text of a TYPE statement and whether a line break ends it (not after `/N`).
-    /// Numbers print in the default form until a format specifier; the text of
-    /// transformations and precision points is their usual display.
+    /// The text of a TYPE statement and whether a line break ends it (not after `/N`):
+    /// composed as a WRITE record is, with `\n` line ends.
     fn type_text(&mut self, items: &[Option<Expr>]) -> Result<(String, bool), RuntimeError> {
-        use crate::interp::functions::{EncodeItem, FormatSpec, format_number};
-        let mut text = String::new();
-        let mut newline = true;
-        let mut format = FormatSpec::Default;
-        for item in items.iter().flatten() {
-            for piece in self.encode_items([item])? {
-                match piece {
-                    EncodeItem::Format(FormatSpec::Spaces(n)) => text.push_str(&" ".repeat(n)),
-                    EncodeItem::Format(FormatSpec::NewLines(n)) => text.push_str(&"\n".repeat(n)),
-                    EncodeItem::Format(FormatSpec::NoNewLine) => newline = false,
-                    EncodeItem::Format(FormatSpec::Bell(_)) => {}
-                    EncodeItem::Format(spec) => format = spec,
-                    EncodeItem::Value(Value::Real(x)) => text.push_str(&format_number(x, format)),
-                    EncodeItem::Value(value) => text.push_str(&value.to_string()),
-                }
-            }
-        }
-        Ok((text, newline))
+        let items: Vec<&Expr> = items.iter().flatten().collect();
+        self.record_text(&items, false)
     }
 
     pub(crate) fn execute(
@@ -610,25 +593,15 @@ impl Engine {
                 name.span,
             ));
         };
-        if callee.syntax_errors > 0 {
-            return Err(self.not_executable(&callee, name.span));
-        }
-        if args.len() > callee.params.len() {
-            let extra = args[callee.params.len()..]
+        // An argument count error points at the extra arguments.
+        self.check_runnable(&callee, args.len(), name.span, || {
+            args[callee.params.len()..]
                 .iter()
                 .flatten()
                 .map(|e| e.span)
                 .reduce(|a, b| a.to(b))
-                .unwrap_or(name.span);
-            return Err(RuntimeError::new(
-                RuntimeErrorKind::ArgumentCount {
-                    program: callee.name.clone(),
-                    expected: callee.params.len(),
-                    found: args.len(),
-                },
-                extra,
-            ));
-        }
+                .unwrap_or(name.span)
+        })?;
         let mut vars = HashMap::new();
         for (param, arg) in callee.params.iter().zip(args) {
             let Some(arg) = arg else {

@@ -151,19 +151,7 @@ impl Engine {
                 blame,
             ));
         };
-        if compiled.syntax_errors > 0 {
-            return Err(self.not_executable(&compiled, blame));
-        }
-        if args.len() > compiled.params.len() {
-            return Err(RuntimeError::new(
-                RuntimeErrorKind::ArgumentCount {
-                    program: compiled.name.clone(),
-                    expected: compiled.params.len(),
-                    found: args.len(),
-                },
-                span,
-            ));
-        }
+        self.check_runnable(&compiled, args.len(), blame, || span)?;
         // Arguments by value (V+: AUTO variables cannot be passed by reference to another
         // task), evaluated here in the calling task.
         let mut values = Vec::with_capacity(args.len());
