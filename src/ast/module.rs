@@ -43,6 +43,14 @@ pub struct Program {
     pub span: Span,
 }
 
+impl Program {
+    /// Whether a diagnostic at `span` belongs to this program: it starts within the
+    /// program's text (an empty program counts its first byte).
+    pub fn encloses(&self, span: Span) -> bool {
+        span.start >= self.span.start && span.start < self.span.end.max(self.span.start + 1)
+    }
+}
+
 /// A formal parameter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Param {

@@ -23,10 +23,7 @@ pub fn checks(parse: &Parse, external: &External) -> Vec<CheckDiagnostic> {
     let mut module = parse.module.clone();
     module.items.retain(|item| match item {
         crate::ast::Item::Program(program) => {
-            let broken = errors.iter().any(|span| {
-                span.start >= program.span.start
-                    && span.start < program.span.end.max(program.span.start + 1)
-            });
+            let broken = errors.iter().any(|span| program.encloses(*span));
             if broken {
                 external
                     .programs

@@ -92,10 +92,7 @@ impl Engine {
                 Item::Program(program) => {
                     let inside = errors
                         .iter()
-                        .filter(|span| {
-                            span.start >= program.span.start
-                                && span.start < program.span.end.max(program.span.start + 1)
-                        })
+                        .filter(|span| program.encloses(**span))
                         .count();
                     let key = program.name.key.clone();
                     if self.programs.contains_key(&key) {

@@ -51,11 +51,7 @@ impl Engine {
                     order.push(key);
                     let errors = diagnostics
                         .iter()
-                        .filter(|d| {
-                            d.is_error()
-                                && d.span.start >= program.span.start
-                                && d.span.start < program.span.end.max(program.span.start + 1)
-                        })
+                        .filter(|d| d.is_error() && program.encloses(d.span))
                         .count();
                     slot.insert(Rc::new(compile_in(program, &text, errors)));
                 }

@@ -392,12 +392,8 @@ impl Session {
             .filter(|d| d.is_error())
             .map(|d| d.span)
             .collect();
-        let has_error = |program: &crate::ast::Program| {
-            error_spans.iter().any(|span| {
-                span.start >= program.span.start
-                    && span.start < program.span.end.max(program.span.start + 1)
-            })
-        };
+        let has_error =
+            |program: &crate::ast::Program| error_spans.iter().any(|span| program.encloses(*span));
         let mut broken = Vec::new();
         // A new program definition drops a stopped run of the old one.
         let defines_programs = parse
