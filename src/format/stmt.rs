@@ -173,7 +173,8 @@ pub fn target(target: &Target) -> String {
     }
 }
 
-fn keyword_then(keyword: &str, operands: String) -> String {
+/// `keyword`, then its operands after a space when there are any.
+pub(super) fn keyword_then(keyword: &str, operands: String) -> String {
     if operands.is_empty() {
         keyword.to_string()
     } else {
@@ -181,7 +182,8 @@ fn keyword_then(keyword: &str, operands: String) -> String {
     }
 }
 
-fn optional(keyword: &str, operand: &Option<Expr>) -> String {
+/// `keyword` with its optional operand.
+pub(super) fn optional(keyword: &str, operand: &Option<Expr>) -> String {
     keyword_then(keyword, operand.as_ref().map(expr).unwrap_or_default())
 }
 

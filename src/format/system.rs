@@ -2,20 +2,8 @@
 //! ([`crate::ast::SystemStmt`]), CALLS, EXIT and NEXT.
 
 use super::expr::{expr, name, optional_list};
-use super::stmt::target;
+use super::stmt::{keyword_then, optional, target};
 use crate::ast::*;
-
-fn keyword_then(keyword: &str, operands: String) -> String {
-    if operands.is_empty() {
-        keyword.to_string()
-    } else {
-        format!("{keyword} {operands}")
-    }
-}
-
-fn optional(keyword: &str, operand: &Option<Expr>) -> String {
-    keyword_then(keyword, operand.as_ref().map(expr).unwrap_or_default())
-}
 
 /// `CALLS program(args)`.
 pub(super) fn calls(program: &Expr, args: &[Option<Expr>]) -> String {
