@@ -91,6 +91,9 @@ pub struct Args {
 }
 
 /// What every file's check shares.
+/// A file given to check: its text and its parse, or why it could not be read.
+type Input = Result<(String, parser::Parse), crate::fsutil::FileError>;
+
 struct Setup {
     args: Args,
     robot: Robot,
@@ -150,10 +153,20 @@ pub fn run(mut args: Args) -> Status {
         .iter()
         .map(|path| crate::fsutil::read_text(path, "program", crate::fsutil::InputKind::Source))
         .collect();
+    // Each file is parsed once: its own check and the program memory share the tree.
+    let inputs: Vec<Input> = sources
+        .into_par_iter()
+        .map(|source| {
+            source.map(|source| {
+                let parse = parser::parse(&source);
+                (source, parse)
+            })
+        })
+        .collect();
     let (external, modules) = if args.syntax_only {
         (External::default(), Vec::new())
     } else {
-        memory_modules(&args.files, &sources)
+        memory_modules(&args.files, &inputs)
     };
     let setup = Setup {
         color: (args.format == Format::Human).then(|| std::io::stderr().is_terminal()),
@@ -168,7 +181,7 @@ pub fn run(mut args: Args) -> Status {
         .files
         .par_iter()
         .enumerate()
-        .map(|(i, path)| check_file(&setup, i, path, &sources[i]))
+        .map(|(i, path)| check_file(&setup, i, path, &inputs[i]))
         .collect();
     shared_coverage(&setup, &mut results);
     let mut status = Status::Success;
@@ -271,52 +284,44 @@ fn shared_coverage(setup: &Setup, results: &mut [FileResult]) {
 }
 
 /// The programs every file defines (for the static checks) and, for several files, every
-/// file's module (for the dry runs), each file read and parsed once.
+/// file's module (for the dry runs), from each file's one parse.
 fn memory_modules(
     files: &[PathBuf],
-    sources: &[Result<String, crate::fsutil::FileError>],
+    inputs: &[Input],
 ) -> (External, Vec<Option<Arc<OtherModule>>>) {
     let mut external = External::default();
     let mut modules = Vec::new();
-    for (path, source) in files.iter().zip(sources) {
-        let module = source.as_ref().ok().map(|source| {
-            let source = source.clone();
-            let parse = parser::parse(&source);
+    for (path, input) in files.iter().zip(inputs) {
+        if let Ok((_, parse)) = input {
+            external.add_module(&parse.module);
+        }
+        if files.len() < 2 {
+            continue;
+        }
+        let module = input.as_ref().ok().map(|(source, parse)| {
             Arc::new(OtherModule {
-                module: parse.module,
-                source,
+                module: parse.module.clone(),
+                source: source.clone(),
                 name: path.display().to_string(),
-                diagnostics: parse.diagnostics,
+                diagnostics: parse.diagnostics.clone(),
             })
         });
-        if let Some(module) = &module {
-            external.add_module(&module.module);
-        }
         modules.push(module);
-    }
-    if files.len() < 2 {
-        modules.clear();
     }
     (external, modules)
 }
 
-fn check_file(
-    setup: &Setup,
-    file_index: usize,
-    path: &Path,
-    source: &Result<String, crate::fsutil::FileError>,
-) -> FileResult {
+fn check_file(setup: &Setup, file_index: usize, path: &Path, input: &Input) -> FileResult {
     let name = path.display().to_string();
     let mut result = FileResult::new(&name);
-    let source = match source {
-        Ok(source) => source.clone(),
+    let (source, parse) = match input {
+        Ok((source, parse)) => (source.clone(), parse),
         Err(err) => {
             result.bad_input = Some(crate::diagnostic::render_plain(err));
             return result;
         }
     };
     let color = setup.color;
-    let parse = parser::parse(&source);
     let index = LineIndex::new(&source);
     for diagnostic in &parse.diagnostics {
         let render = result.render(color);
@@ -329,7 +334,7 @@ fn check_file(
         result.source = source.clone();
         return result;
     }
-    let checks = super::check_static::checks(&parse, &setup.external);
+    let checks = super::check_static::checks(parse, &setup.external);
     for diagnostic in &checks {
         let render = result.render(color);
         result.push(Finding::from_static(
